@@ -1,0 +1,54 @@
+cmake_minimum_required(VERSION 3.20)
+project(groove VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Designing grooves on friction surfaces for a target static friction")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+option(GROOVE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(GROOVE_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+# Dependencies (DESIGN.md section 4); every one is a Debian package installed by
+# scripts/install-deps.sh.
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Gmsh REQUIRED)                       # cmake/FindGmsh.cmake
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+# Version string baked into every run file and `groove --version`.
+execute_process(COMMAND git describe --always --dirty --tags
+                WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                OUTPUT_VARIABLE GROOVE_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET)
+if(NOT GROOVE_GIT_DESCRIBE)
+  set(GROOVE_GIT_DESCRIBE "unknown")
+endif()
+set(GROOVE_VERSION_STRING "${PROJECT_VERSION}+${GROOVE_GIT_DESCRIBE}")
+
+# The pipeline is the layout: geometry -> solver -> calibrate -> app.
+option(GROOVE_GEOMETRY_ONLY "Build only the geometry layer (for working on it alone)" OFF)
+add_subdirectory(geometry)
+if(NOT GROOVE_GEOMETRY_ONLY)
+  add_subdirectory(solver)
+  add_subdirectory(calibrate)
+  add_subdirectory(app)
+endif()
+
+if(GROOVE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(GROOVE_BUILD_BENCHMARKS AND NOT GROOVE_GEOMETRY_ONLY)
+  add_subdirectory(bench)
+endif()
