@@ -1,0 +1,87 @@
+#include "common.hpp"
+
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "groove/geometry/parameter.hpp"
+
+#ifndef GROOVE_VERSION
+#define GROOVE_VERSION "unknown"
+#endif
+
+namespace groove::app {
+
+const char* version() { return GROOVE_VERSION; }
+
+GrooveDesign DesignInput::resolve(const ParamRegistry& reg) const {
+  GrooveDesign g = design;
+  if (reg.given("groove-width")) {
+    require("groove-width", !reg.given("phi"), "give either phi or groove-width, not both");
+    g = GrooveDesign::fromGrooveWidth(g.L, g.W, g.H, g.nx, groove_width, g.depth);
+  }
+  g.validate();
+  return g;
+}
+
+void addMaterial(ParamRegistry& reg, Material& m) {
+  reg.add("material", "E", &m.E, "Young's modulus E", "pressure");
+  reg.add("material", "nu", &m.nu, "Poisson's ratio nu, -1 < nu < 0.5", "-");
+  reg.add("material", "rho", &m.rho, "density rho", "mass/length^3");
+  reg.add("material", "eta1", &m.eta1, "shear-like viscosity eta1 (sigma_V = eta1 deps/dt + ...)",
+          "pressure*time");
+  reg.add("material", "eta2", &m.eta2, "volumetric viscosity eta2 (... + eta2 tr(deps/dt) I)",
+          "pressure*time");
+}
+
+void addFriction(ParamRegistry& reg, Friction& f) {
+  reg.add("friction", "mu-s", &f.mu_s, "local static friction coefficient mu_S", "-");
+  reg.add("friction", "mu-k", &f.mu_k, "local kinetic friction coefficient mu_K", "-");
+  reg.add("friction", "vc", &f.vc, "velocity-weakening scale v_c", "velocity");
+  reg.add("friction", "ve", &f.ve, "regularisation speed v_e (slip when v > v_e)", "velocity");
+}
+
+void addLoading(ParamRegistry& reg, Loading& l) {
+  reg.add("loading", "pext", &l.pext, "external pressure P_ext on the top face", "pressure");
+  reg.add("loading", "V", &l.V, "plate velocity V", "velocity");
+}
+
+void addDesign(ParamRegistry& reg, DesignInput& d) {
+  auto& g = d.design;
+  reg.add("design", "L", &g.L, "block length L (driving direction y)", "length");
+  reg.add("design", "W", &g.W, "block width W (x)", "length");
+  reg.add("design", "H", &g.H, "block height H (z)", "length");
+  reg.add("design", "nx", &g.nx, "number of pillars n_x (>= 1)");
+  reg.add("design", "phi", &g.phi, "non-contact fraction phi = l_g n_x / W, 0 <= phi < 1", "-");
+  reg.add("design", "groove-width", &d.groove_width,
+          "groove width l_g (instead of phi); default: from phi", "length")
+      ->default_str("from phi");
+  reg.add("design", "depth", &g.depth, "groove depth d, 0 <= d <= H", "length");
+}
+
+void requireWritable(const std::string& name, const std::string& path) {
+  namespace fs = std::filesystem;
+  require(name, !path.empty(), "must be a file path");
+  const fs::path p(path);
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  require(name, fs::is_directory(dir), "directory '" + dir.string() + "' does not exist");
+  require(name, access(dir.c_str(), W_OK) == 0, "directory '" + dir.string() + "' is not writable");
+  require(name, !fs::is_directory(p), "'" + path + "' is a directory");
+}
+
+AttributeMap parameterAttributes(const ParamRegistry& reg) {
+  AttributeMap m;
+  for (const auto& [k, v] : reg.values())
+    std::visit([&](const auto& x) { m[k] = x; }, v);
+  m["code"] = std::string("groove");
+  m["version"] = std::string(version());
+  return m;
+}
+
+nlohmann::json toJson(const AttributeMap& m) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [k, v] : m) std::visit([&](const auto& x) { j[k] = x; }, v);
+  return j;
+}
+
+}  // namespace groove::app

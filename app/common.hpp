@@ -1,0 +1,40 @@
+#pragma once
+// Parameter groups shared by the subcommands, and the output conventions:
+// --json prints one object on stdout; errors go to stderr with exit status 2.
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "groove/geometry/design.hpp"
+#include "groove/solver/physics.hpp"
+#include "groove/solver/run_file.hpp"
+#include "params.hpp"
+
+namespace groove::app {
+
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitFailure = 1;
+
+/// The design as the user gives it: phi or the groove width l_g, not both.
+struct DesignInput {
+  GrooveDesign design;
+  double groove_width = -1;  ///< < 0: not given
+  /// Resolves phi from l_g when given and validates; throws ParameterError.
+  GrooveDesign resolve(const ParamRegistry& reg) const;
+};
+
+void addMaterial(ParamRegistry& reg, Material& m);
+void addFriction(ParamRegistry& reg, Friction& f);
+void addLoading(ParamRegistry& reg, Loading& l);
+void addDesign(ParamRegistry& reg, DesignInput& d);
+
+/// Throws ParameterError(name) unless `path` can be created (its directory
+/// exists and is writable). Creates nothing.
+void requireWritable(const std::string& name, const std::string& path);
+
+/// Attributes for /parameters: the registry's values plus code name and version.
+AttributeMap parameterAttributes(const ParamRegistry& reg);
+nlohmann::json toJson(const AttributeMap& m);
+
+const char* version();
+
+}  // namespace groove::app

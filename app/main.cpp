@@ -1,0 +1,58 @@
+// groove: design grooves on a friction surface for a target static friction.
+//
+//   groove theory --pext 0.003 --phi 0.5 --depth 0.5          reduced model, closed form
+//   groove theory --simulate --out reduced.h5 --json          1D reduced dynamics
+//   groove mesh --nx 3 --phi 0.5 --depth 0.5 --dx 0.0625 --out block.msh
+//
+// Every subcommand takes --config FILE.toml (flags override it) and --json.
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <map>
+
+#include "command.hpp"
+#include "common.hpp"
+#include "groove/geometry/parameter.hpp"
+
+int main(int argc, char** argv) {
+  using namespace groove::app;
+  CLI::App app{"groove: design grooves on a friction surface for a target static friction "
+               "coefficient mu_M (Iwashita, Matsukawa, Otsuki). Units are consistent and "
+               "user-chosen; defaults are the paper's values with E = rho = H = 1."};
+  app.set_version_flag("--version", std::string("groove ") + version());
+  app.require_subcommand(1);
+
+  std::map<CLI::App*, std::unique_ptr<Command>> commands;
+  auto add = [&](const char* name, const char* help, std::unique_ptr<Command> c) {
+    CLI::App* sub = app.add_subcommand(name, help);
+    c->setup(*sub);
+    commands[sub] = std::move(c);
+  };
+  add("theory", "reduced model: closed forms (S_c, mu_M, growth rates, profiles) and, with "
+                "--simulate, its 1D stick-slip dynamics", makeTheoryCommand());
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitBadInput;
+  }
+  for (auto& [sub, cmd] : commands) {
+    if (!sub->parsed()) continue;
+    try {
+      return cmd->run();
+    } catch (const groove::ParameterError& e) {
+      std::cerr << "groove " << sub->get_name() << ": error: " << e.what() << "\n";
+      return kExitBadInput;
+    } catch (const std::exception& e) {
+      std::cerr << "groove " << sub->get_name() << ": failed: " << e.what() << "\n";
+      return kExitFailure;
+    }
+  }
+  return kExitBadInput;
+}

@@ -1,0 +1,7 @@
+# calibrate: the reduced model (closed form and 1D dynamics) and, with the
+# calibration issue, the Ceres fit of alpha.
+file(GLOB CALIBRATE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(groove_calibrate ${CALIBRATE_SOURCES})
+add_library(groove::calibrate ALIAS groove_calibrate)
+target_include_directories(groove_calibrate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(groove_calibrate PUBLIC groove::solver groove::geometry Eigen3::Eigen)

@@ -1,0 +1,261 @@
+#include "groove/solver/run_file.hpp"
+
+#include <hdf5.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include "groove/geometry/parameter.hpp"
+
+namespace groove {
+
+namespace {
+
+// RAII for HDF5 identifiers; H5E printing is silenced so failures surface as
+// exceptions with our own messages.
+struct Id {
+  hid_t id;
+  herr_t (*close)(hid_t);
+  Id(hid_t i, herr_t (*c)(hid_t), const std::string& what) : id(i), close(c) {
+    if (id < 0) throw std::runtime_error("HDF5: cannot " + what);
+  }
+  ~Id() { close(id); }
+  Id(const Id&) = delete;
+  Id& operator=(const Id&) = delete;
+  operator hid_t() const { return id; }
+};
+
+void quietHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
+void writeAttribute(hid_t obj, const std::string& name, const Attribute& a) {
+  if (std::holds_alternative<std::string>(a)) {
+    const std::string& s = std::get<std::string>(a);
+    Id type(H5Tcopy(H5T_C_S1), H5Tclose, "copy string type");
+    H5Tset_size(type, std::max<std::size_t>(1, s.size()));
+    H5Tset_strpad(type, H5T_STR_NULLTERM);
+    Id space(H5Screate(H5S_SCALAR), H5Sclose, "create scalar space");
+    Id attr(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+            "create attribute " + name);
+    H5Awrite(attr, type, s.c_str());
+    return;
+  }
+  Id space(H5Screate(H5S_SCALAR), H5Sclose, "create scalar space");
+  const bool is_int = std::holds_alternative<long long>(a);
+  const hid_t type = is_int ? H5T_NATIVE_LLONG : H5T_NATIVE_DOUBLE;
+  Id attr(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+          "create attribute " + name);
+  if (is_int)
+    H5Awrite(attr, type, &std::get<long long>(a));
+  else
+    H5Awrite(attr, type, &std::get<double>(a));
+}
+
+void writeAttributes(hid_t file, const std::string& group, const AttributeMap& m) {
+  Id g(H5Gcreate2(file, group.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+       "create group " + group);
+  for (const auto& [k, v] : m) writeAttribute(g, k, v);
+}
+
+template <typename T>
+void writeArray(hid_t loc, const std::string& name, const T* data, hsize_t rows, hsize_t cols,
+                hid_t type) {
+  hsize_t dims[2] = {rows, cols};
+  Id space(H5Screate_simple(cols == 0 ? 1 : 2, dims, nullptr), H5Sclose, "create space");
+  Id dset(H5Dcreate2(loc, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+          H5Dclose, "create dataset " + name);
+  if (rows > 0) H5Dwrite(dset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
+}
+
+void writeVector(hid_t loc, const std::string& name, const std::vector<double>& v) {
+  writeArray(loc, name, v.data(), v.size(), 0, H5T_NATIVE_DOUBLE);
+}
+
+Id makeGroup(hid_t loc, const std::string& name) {
+  return Id(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+            "create group " + name);
+}
+
+}  // namespace
+
+void RunFile::addSample(const Sample& s, double dt) {
+  t_.push_back(s.t);
+  U_.push_back(s.U);
+  FT_FN_.push_back(s.FT_FN);
+  S_.push_back(s.S_tilde);
+  vmax_.push_back(s.v_max);
+  dt_.push_back(dt);
+}
+
+void RunFile::setMesh(RowMatrix nodes, IndexMatrix cells, std::string xdmf_topology) {
+  nodes_ = std::move(nodes);
+  cells_ = std::move(cells);
+  topology_ = std::move(xdmf_topology);
+}
+
+void RunFile::write(const std::string& path) const {
+  quietHdf5();
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  if (!fs::is_directory(dir))
+    throw ParameterError("out", "parameter 'out': directory '" + dir.string() +
+                                    "' does not exist");
+  const std::string tmp = path + ".part";
+  {
+    const hid_t raw = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    if (raw < 0)
+      throw ParameterError("out", "parameter 'out': cannot create '" + path + "' (not writable)");
+    try {
+      Id file(raw, H5Fclose, "create file");
+      writeAttributes(file, "/parameters", parameters);
+      {
+        Id ts = makeGroup(file, "/timeseries");
+        writeVector(ts, "t", t_);
+        writeVector(ts, "U", U_);
+        writeVector(ts, "FT_FN", FT_FN_);
+        writeVector(ts, "S_tilde", S_);
+        writeVector(ts, "v_max", vmax_);
+        writeVector(ts, "dt", dt_);
+      }
+      {
+        Id ev = makeGroup(file, "/events");
+        auto column = [&](const char* name, auto get) {
+          std::vector<double> c;
+          for (const auto& e : events) c.push_back(get(e));
+          writeVector(ev, name, c);
+        };
+        column("t_onset", [](const BulkSlip& e) { return e.t_onset; });
+        column("U", [](const BulkSlip& e) { return e.U; });
+        column("mu_peak", [](const BulkSlip& e) { return e.mu_peak; });
+        column("U_peak", [](const BulkSlip& e) { return e.U_peak; });
+        column("S_c", [](const BulkSlip& e) { return e.S_c; });
+        column("S_onset", [](const BulkSlip& e) { return e.S_onset; });
+        column("S_brp_max", [](const BulkSlip& e) { return e.S_brp_max; });
+        column("brp_count", [](const BulkSlip& e) { return double(e.brp_count); });
+      }
+      writeAttributes(file, "/summary", summary);
+      if (nodes_.rows() > 0) {
+        Id mesh = makeGroup(file, "/mesh");
+        writeArray(mesh, "nodes", nodes_.data(), nodes_.rows(), 3, H5T_NATIVE_DOUBLE);
+        writeArray(mesh, "cells", cells_.data(), cells_.rows(), cells_.cols(), H5T_NATIVE_LLONG);
+        Id fields = makeGroup(file, "/fields");
+        for (std::size_t k = 0; k < snapshots_.size(); ++k) {
+          const auto& snap = snapshots_[k];
+          Id g = makeGroup(fields, std::to_string(k));
+          writeAttribute(g, "t", snap.t);
+          writeAttribute(g, "U", snap.U);
+          for (const auto& [name, m] : snap.point_data)
+            writeArray(g, name, m.data(), m.rows(), m.cols(), H5T_NATIVE_DOUBLE);
+        }
+      }
+    } catch (...) {
+      std::remove(tmp.c_str());
+      throw;
+    }
+  }
+  fs::rename(tmp, target);
+  if (nodes_.rows() > 0) {
+    const fs::path xdmf = fs::path(path).replace_extension(".xdmf");
+    writeXdmf(target.filename().string(), xdmf.string());
+  }
+}
+
+void RunFile::writeXdmf(const std::string& h5_name, const std::string& xdmf_path) const {
+  const std::string tmp = xdmf_path + ".part";
+  {
+    std::ofstream x(tmp);
+    if (!x) throw ParameterError("out", "parameter 'out': cannot write '" + xdmf_path + "'");
+    const long long nn = nodes_.rows(), nc = cells_.rows(), npc = cells_.cols();
+    auto grid = [&](std::ostream& o, const FieldSnapshot* snap, std::size_t k) {
+      o << "    <Grid Name=\"" << (snap ? "step" + std::to_string(k) : std::string("mesh"))
+        << "\" GridType=\"Uniform\">\n";
+      if (snap) o << "      <Time Value=\"" << snap->t << "\"/>\n";
+      o << "      <Topology TopologyType=\"" << topology_ << "\" NumberOfElements=\"" << nc
+        << "\" NodesPerElement=\"" << npc << "\">\n"
+        << "        <DataItem Dimensions=\"" << nc << " " << npc
+        << "\" NumberType=\"Int\" Precision=\"8\" Format=\"HDF\">" << h5_name
+        << ":/mesh/cells</DataItem>\n      </Topology>\n"
+        << "      <Geometry GeometryType=\"XYZ\">\n        <DataItem Dimensions=\"" << nn
+        << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5_name
+        << ":/mesh/nodes</DataItem>\n      </Geometry>\n";
+      if (snap)
+        for (const auto& [name, m] : snap->point_data)
+          o << "      <Attribute Name=\"" << name << "\" AttributeType=\""
+            << (m.cols() == 1 ? "Scalar" : "Vector") << "\" Center=\"Node\">\n"
+            << "        <DataItem Dimensions=\"" << m.rows() << " " << m.cols()
+            << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5_name
+            << ":/fields/" << k << "/" << name << "</DataItem>\n      </Attribute>\n";
+      o << "    </Grid>\n";
+    };
+    x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n  <Domain>\n";
+    if (snapshots_.empty()) {
+      grid(x, nullptr, 0);
+    } else {
+      x << "  <Grid Name=\"snapshots\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+      for (std::size_t k = 0; k < snapshots_.size(); ++k) grid(x, &snapshots_[k], k);
+      x << "  </Grid>\n";
+    }
+    x << "  </Domain>\n</Xdmf>\n";
+  }
+  std::filesystem::rename(tmp, xdmf_path);
+}
+
+std::vector<double> readDataset(const std::string& path, const std::string& dataset) {
+  quietHdf5();
+  Id file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open " + path);
+  Id dset(H5Dopen2(file, dataset.c_str(), H5P_DEFAULT), H5Dclose, "open dataset " + dataset);
+  Id space(H5Dget_space(dset), H5Sclose, "get space");
+  const hssize_t n = H5Sget_simple_extent_npoints(space);
+  std::vector<double> v(static_cast<std::size_t>(n));
+  if (n > 0 && H5Dread(dset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+    throw std::runtime_error("HDF5: cannot read " + dataset);
+  return v;
+}
+
+Attribute readAttribute(const std::string& path, const std::string& object,
+                        const std::string& name) {
+  quietHdf5();
+  Id file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open " + path);
+  Id attr(H5Aopen_by_name(file, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
+          H5Aclose, "open attribute " + object + "@" + name);
+  Id type(H5Aget_type(attr), H5Tclose, "get type");
+  switch (H5Tget_class(type)) {
+    case H5T_INTEGER: {
+      long long v;
+      H5Aread(attr, H5T_NATIVE_LLONG, &v);
+      return v;
+    }
+    case H5T_FLOAT: {
+      double v;
+      H5Aread(attr, H5T_NATIVE_DOUBLE, &v);
+      return v;
+    }
+    default: {
+      std::string s(H5Tget_size(type), '\0');
+      H5Aread(attr, type, s.data());
+      s.resize(s.find('\0') == std::string::npos ? s.size() : s.find('\0'));
+      return s;
+    }
+  }
+}
+
+void checkRunFile(const std::string& path, const std::string& parameter) {
+  quietHdf5();
+  if (!std::filesystem::is_regular_file(path))
+    throw ParameterError(parameter, "parameter '" + parameter + "': no such file '" + path + "'");
+  if (H5Fis_hdf5(path.c_str()) <= 0)
+    throw ParameterError(parameter, "parameter '" + parameter + "': '" + path +
+                                        "' is not an HDF5 file (or it is truncated)");
+  try {
+    const Attribute v = readAttribute(path, "/parameters", "code");
+    if (!std::holds_alternative<std::string>(v) || std::get<std::string>(v) != "groove")
+      throw std::runtime_error("not ours");
+  } catch (const std::exception&) {
+    throw ParameterError(parameter, "parameter '" + parameter + "': '" + path +
+                                        "' is not a groove run file");
+  }
+}
+
+}  // namespace groove

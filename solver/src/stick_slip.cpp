@@ -1,0 +1,96 @@
+#include "groove/solver/stick_slip.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "groove/geometry/parameter.hpp"
+
+namespace groove {
+
+void StickSlipOptions::validate() const {
+  require("full-slip-tol", full_slip_tol, halfOpen(0.0, 0.5));
+  require("rearm-level", rearm_level, openInterval(0.0, 1.0));
+  require("peak-drop", peak_drop, openInterval(0.0, 1.0));
+  require("v-rapid", v_rapid, positive());
+  require("periodic-cycles", periodic_cycles >= 2,
+          "must be an integer >= 2 (got " + std::to_string(periodic_cycles) + ")");
+  require("periodic-tol", periodic_tol, positive());
+}
+
+StickSlipAnalysis::StickSlipAnalysis(StickSlipOptions opt) : opt_(opt) {
+  opt_.validate();
+  current_.mu_peak = -INFINITY;
+}
+
+bool StickSlipAnalysis::add(const Sample& s) {
+  const bool full = s.S_tilde >= 1.0 - opt_.full_slip_tol;
+  if (!have_sample_ || s.FT_FN > current_.mu_peak) {
+    current_.mu_peak = s.FT_FN;
+    current_.U_peak = s.U;
+  }
+  have_sample_ = true;
+
+  if (!in_slip_) {
+    if (full) {  // onset of a bulk slip
+      in_slip_ = true;
+      current_.t_onset = s.t;
+      current_.U = s.U;
+      current_.S_onset = last_slow_S_;
+      current_.S_brp_max = max_peak_;
+      current_.S_c = std::max(max_peak_, last_slow_S_);
+      return false;
+    }
+    // BRP peaks: a drop of peak_drop below the running maximum closes a peak.
+    if (s.S_tilde > run_max_S_) {
+      run_max_S_ = s.S_tilde;
+    } else if (s.S_tilde < run_max_S_ - opt_.peak_drop) {
+      max_peak_ = std::max(max_peak_, run_max_S_);
+      ++current_.brp_count;
+      run_max_S_ = s.S_tilde;
+    }
+    if (s.v_max <= opt_.v_rapid) last_slow_S_ = s.S_tilde;
+    return false;
+  }
+
+  if (s.S_tilde < opt_.rearm_level) {  // the surface has re-stuck: cycle complete
+    events_.push_back(current_);
+    in_slip_ = false;
+    current_ = BulkSlip{};
+    current_.mu_peak = s.FT_FN;
+    current_.U_peak = s.U;
+    run_max_S_ = s.S_tilde;
+    max_peak_ = 0;
+    last_slow_S_ = s.S_tilde;
+    return true;
+  }
+  return false;
+}
+
+std::optional<double> StickSlipAnalysis::periodicSpread() const {
+  const int n = opt_.periodic_cycles;
+  if (cycles() < n) return std::nullopt;
+  double lo = INFINITY, hi = -INFINITY;
+  for (int i = cycles() - n; i < cycles(); ++i) {
+    lo = std::min(lo, events_[i].mu_peak);
+    hi = std::max(hi, events_[i].mu_peak);
+  }
+  return (hi - lo) / std::abs(0.5 * (hi + lo));
+}
+
+bool StickSlipAnalysis::periodic() const {
+  const auto spread = periodicSpread();
+  return spread && *spread <= opt_.periodic_tol;
+}
+
+std::optional<double> StickSlipAnalysis::meanOverLast(double BulkSlip::*field) const {
+  if (events_.empty()) return std::nullopt;
+  if (!periodic()) return events_.back().*field;
+  double sum = 0;
+  for (int i = cycles() - opt_.periodic_cycles; i < cycles(); ++i) sum += events_[i].*field;
+  return sum / opt_.periodic_cycles;
+}
+
+std::optional<double> StickSlipAnalysis::muM() const { return meanOverLast(&BulkSlip::mu_peak); }
+std::optional<double> StickSlipAnalysis::Sc() const { return meanOverLast(&BulkSlip::S_c); }
+
+}  // namespace groove

@@ -1,0 +1,2 @@
+groove_add_test(test_cli SOURCES test_cli.cpp LIBS groove::solver)
+add_dependencies(test_cli groove)

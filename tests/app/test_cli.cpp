@@ -1,0 +1,164 @@
+// The `groove` command as a user meets it: JSON output, config files with flags
+// overriding them, and bad input refused with exit status 2, a message naming
+// the parameter, and no file created.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cctype>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "groove/solver/run_file.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+struct Result {
+  int status;
+  std::string out, err;
+};
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("groove_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  Result run(const std::string& args) {
+    const std::string out = (dir_ / ".stdout").string(), err = (dir_ / ".stderr").string();
+    const std::string cmd = "cd '" + dir_.string() + "' && '" GROOVE_BINARY "' " + args + " >'" +
+                            out + "' 2>'" + err + "'";
+    const int rc = std::system(cmd.c_str());
+    Result r{WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(out), slurp(err)};
+    fs::remove(out);
+    fs::remove(err);
+    return r;
+  }
+  static std::string slurp(const std::string& p) {
+    std::ifstream f(p);
+    return {std::istreambuf_iterator<char>(f), {}};
+  }
+  void write(const std::string& name, const std::string& text) { std::ofstream(dir_ / name) << text; }
+  std::size_t files() const {
+    std::size_t n = 0;
+    for (auto& e : fs::directory_iterator(dir_)) n += e.path().filename().string()[0] != '.';
+    return n;
+  }
+  fs::path dir_;
+};
+}  // namespace
+
+TEST_F(Cli, VersionAndHelpListUnitsAndDefaults) {
+  const Result v = run("--version");
+  EXPECT_EQ(v.status, 0);
+  EXPECT_NE(v.out.find("groove "), std::string::npos);
+  const Result h = run("theory --help");
+  EXPECT_EQ(h.status, 0);
+  for (const char* s : {"--pext", "[pressure]", "0.003", "--nu", "0.34", "--config", "--json"})
+    EXPECT_NE(h.out.find(s), std::string::npos) << s;
+}
+
+TEST_F(Cli, TheoryJsonMatchesTheClosedForm) {
+  const Result r = run("theory --pext 0.003 --phi 0 --depth 0.5 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["S_c_star"].get<double>(), 0.651551, 1e-6);
+  EXPECT_NEAR(j["mu_M"].get<double>(), 0.282434, 1e-6);
+  EXPECT_EQ(j["kappa"].get<double>(), 0.0);
+  EXPECT_EQ(files(), 0u);
+}
+
+TEST_F(Cli, ConfigFileWithFlagsOverridingIt) {
+  write("c.toml", "pext = 0.006\n[design]\nphi = 0.5\ndepth = 0.1\n[reduced]\nalpha = 0.2\n");
+  auto j = nlohmann::json::parse(run("theory --config c.toml --json").out);
+  EXPECT_NEAR(j["kappa"].get<double>(), 0.25, 1e-15);  // phi d / (alpha H)
+  j = nlohmann::json::parse(run("theory --config c.toml --depth 0.5 --json").out);
+  EXPECT_NEAR(j["kappa"].get<double>(), 0.5, 1e-15);
+  // groove-width instead of phi: l_g = phi W / nx
+  j = nlohmann::json::parse(run("theory --groove-width 0.1 --nx 3 --depth 0.5 --json").out);
+  EXPECT_NEAR(j["kappa"].get<double>(), 0.3, 1e-12);
+}
+
+TEST_F(Cli, SimulateWritesTheRunFile) {
+  const Result r = run("theory --simulate --cycles 2 --phi 0 --out run.h5 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["simulation"]["cycles"].get<int>(), 2);
+  const std::string path = (dir_ / "run.h5").string();
+  EXPECT_NO_THROW(groove::checkRunFile(path, "run"));
+  EXPECT_EQ(groove::readDataset(path, "/events/mu_peak").size(), 2u);
+  EXPECT_EQ(std::get<double>(groove::readAttribute(path, "/summary", "mu_M")),
+            j["simulation"]["mu_M"].get<double>());
+  EXPECT_TRUE(fs::exists(dir_ / "run.xdmf"));
+}
+
+struct Bad {
+  const char* args;
+  const char* names;  // what the message must mention
+};
+class BadInput : public Cli, public ::testing::WithParamInterface<Bad> {};
+
+TEST_P(BadInput, ExitsWithStatus2NamingTheParameterAndWritesNothing) {
+  write("bad_key.toml", "pext = 0.003\nfoo = 1\n");
+  write("bad_type.toml", "nx = 2.5\n");
+  write("bad_type2.toml", "[loading]\npext = \"high\"\n");
+  write("bad_table.toml", "[nonsense]\nE = 1\n");
+  write("bad_section.toml", "[material]\npext = 0.003\n");
+  write("malformed.toml", "pext = [0.003\n");
+  const std::size_t before = files();
+  const Result r = run(std::string(GetParam().args) + " --out out.h5");
+  EXPECT_EQ(r.status, 2) << GetParam().args << "\n" << r.err;
+  EXPECT_NE(r.err.find(GetParam().names), std::string::npos) << r.err;
+  EXPECT_EQ(files(), before) << "a file was created";
+  EXPECT_TRUE(r.out.empty());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Catalogue, BadInput,
+    ::testing::Values(
+        Bad{"theory --simulate --nu 0.5", "nu"}, Bad{"theory --simulate --nu -1", "nu"},
+        Bad{"theory --simulate --E 0", "'E'"}, Bad{"theory --simulate --rho -1", "rho"},
+        Bad{"theory --simulate --eta1 0", "eta1"}, Bad{"theory --simulate --eta2 -1", "eta2"},
+        Bad{"theory --simulate --L 0", "'L'"}, Bad{"theory --simulate --W -1", "'W'"},
+        Bad{"theory --simulate --H nan", "'H'"}, Bad{"theory --simulate --phi 1", "phi"},
+        Bad{"theory --simulate --phi -0.1", "phi"}, Bad{"theory --simulate --depth 1.5", "depth"},
+        Bad{"theory --simulate --nx 0", "nx"}, Bad{"theory --simulate --mu-k 0.5", "mu-s"},
+        Bad{"theory --simulate --mu-k 0", "mu-k"}, Bad{"theory --simulate --ve 1e-3", "vc"},
+        Bad{"theory --simulate --ve 0", "ve"}, Bad{"theory --simulate --pext 0", "pext"},
+        Bad{"theory --simulate --pext inf", "pext"}, Bad{"theory --simulate --V -1", "'V'"},
+        Bad{"theory --simulate --alpha 0", "alpha"}, Bad{"theory --simulate --alpha 1.5", "alpha"},
+        Bad{"theory --simulate --elements 1", "elements"},
+        Bad{"theory --simulate --tol 0", "tol"}, Bad{"theory --simulate --start sideways", "start"},
+        Bad{"theory --simulate --cycles -1", "cycles"},
+        Bad{"theory --simulate --groove-width 0.5 --nx 3", "groove-width"},
+        Bad{"theory --simulate --groove-width 0.1 --phi 0.3", "groove-width"},
+        Bad{"theory --simulate --pext abc", "--pext"}, Bad{"theory --simulate --nx 2.5", "--nx"},
+        Bad{"theory --simulate --bogus 1", "bogus"}, Bad{"theory --json", "out"},
+        Bad{"theory --simulate --config missing.toml", "config"},
+        Bad{"theory --simulate --config bad_key.toml", "foo"},
+        Bad{"theory --simulate --config bad_type.toml", "nx"},
+        Bad{"theory --simulate --config bad_type2.toml", "pext"},
+        Bad{"theory --simulate --config bad_table.toml", "nonsense"},
+        Bad{"theory --simulate --config bad_section.toml", "pext"},
+        Bad{"theory --simulate --config malformed.toml", "config"}),
+    [](const auto& info) {
+      std::string n = std::to_string(info.index) + "_";
+      for (const char* c = info.param.args + 7; *c; ++c) n += std::isalnum(*c) ? *c : '_';
+      return n;
+    });
+
+TEST_F(Cli, UnwritableOutputIsRefusedBeforeAnyWork) {
+  const Result r = run("theory --simulate --out /nonexistent-dir/run.h5");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("out"), std::string::npos);
+}

@@ -1,0 +1,2 @@
+groove_add_test(test_solver_basics SOURCES test_friction_law.cpp test_time_control.cpp
+                test_stick_slip.cpp test_run_file.cpp LIBS groove::solver)

@@ -1,0 +1,81 @@
+// StickSlipAnalysis on synthetic traces whose events are known by construction.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "groove/geometry/parameter.hpp"
+#include "groove/solver/stick_slip.hpp"
+
+using namespace groove;
+
+namespace {
+StickSlipOptions opts() {
+  StickSlipOptions o;
+  o.v_rapid = 1.0;
+  return o;
+}
+// One cycle: quasi-static growth to S_slow, BRPs peaking at `brp` (each falls
+// back by 0.2), a runaway to 1 with the F_T/F_N peak `mu`, then re-stick.
+void cycle(StickSlipAnalysis& a, double& t, double mu, double S_slow,
+           const std::vector<double>& brp) {
+  auto add = [&](double F, double S, double v) { a.add({t, t, F, S, v}), t += 1; };
+  for (int i = 0; i <= 10; ++i) add(0.1 + 0.01 * i, S_slow * i / 10, 0.5);
+  for (double p : brp) {
+    add(mu - 0.01, p, 5.0);
+    add(mu - 0.02, p - 0.2, 5.0);
+    add(mu - 0.015, p - 0.1, 0.5);  // slow again
+  }
+  add(mu, 0.9, 5.0);
+  add(mu - 0.05, 1.0, 5.0);
+  add(0.12, 1.0, 5.0);
+  add(0.1, 0.0, 0.1);  // re-stuck: closes the cycle
+}
+}  // namespace
+
+TEST(StickSlipAnalysis, FindsEventsPeaksAndSc) {
+  StickSlipAnalysis a(opts());
+  double t = 0;
+  cycle(a, t, 0.30, 0.4, {});
+  ASSERT_EQ(a.cycles(), 1);
+  EXPECT_DOUBLE_EQ(a.events()[0].mu_peak, 0.30);
+  EXPECT_DOUBLE_EQ(a.events()[0].S_onset, 0.4);  // no BRP: the slow onset
+  EXPECT_DOUBLE_EQ(a.events()[0].S_c, 0.4);
+  EXPECT_EQ(a.events()[0].brp_count, 0);
+  cycle(a, t, 0.25, 0.3, {0.5, 0.62, 0.58});
+  ASSERT_EQ(a.cycles(), 2);
+  EXPECT_DOUBLE_EQ(a.events()[1].mu_peak, 0.25);
+  EXPECT_EQ(a.events()[1].brp_count, 3);
+  EXPECT_DOUBLE_EQ(a.events()[1].S_brp_max, 0.62);
+  EXPECT_DOUBLE_EQ(a.events()[1].S_c, 0.62);  // the largest BRP extent
+  EXPECT_FALSE(a.periodic());
+}
+
+TEST(StickSlipAnalysis, PeriodicRegimeAndItsMeans) {
+  StickSlipAnalysis a(opts());
+  double t = 0;
+  cycle(a, t, 0.35, 0.5, {});  // first cycle differs
+  cycle(a, t, 0.280, 0.3, {0.6});
+  cycle(a, t, 0.2805, 0.3, {0.6});
+  EXPECT_FALSE(a.periodic());  // 0.35 still among the last three
+  cycle(a, t, 0.2795, 0.3, {0.63});
+  EXPECT_TRUE(a.periodic());
+  EXPECT_NEAR(*a.muM(), 0.28, 1e-12);
+  EXPECT_NEAR(*a.Sc(), 0.61, 1e-12);
+  EXPECT_NEAR(*a.periodicSpread(), 0.001 / 0.28, 1e-12);
+}
+
+TEST(StickSlipAnalysis, NoEventMeansNoMuM) {
+  StickSlipAnalysis a(opts());
+  for (int i = 0; i < 100; ++i) a.add({double(i), double(i), 0.2, 0.5, 0.1});
+  EXPECT_EQ(a.cycles(), 0);
+  EXPECT_FALSE(a.muM().has_value());
+  EXPECT_FALSE(a.inBulkSlip());
+}
+
+TEST(StickSlipAnalysis, OptionsAreValidated) {
+  StickSlipOptions o;  // v_rapid unset
+  EXPECT_THROW(StickSlipAnalysis{o}, ParameterError);
+  o.v_rapid = 1;
+  o.periodic_cycles = 1;
+  EXPECT_THROW(StickSlipAnalysis{o}, ParameterError);
+}
