@@ -23,6 +23,17 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# NLopt's C++ library has its own config next to the C one (Debian: cmake/nlopt_cxx).
+find_path(NLOPT_CXX_CONFIG_DIR NLoptConfig.cmake
+          PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake /usr/lib/cmake /usr/local/lib/cmake
+          PATH_SUFFIXES nlopt_cxx NO_DEFAULT_PATH)
+find_package(NLopt CONFIG REQUIRED HINTS ${NLOPT_CXX_CONFIG_DIR})
+if(NOT TARGET NLopt::nlopt_cxx)
+  message(FATAL_ERROR "NLopt found without its C++ library (Debian: libnlopt-cxx-dev)")
+endif()
+find_package(Ceres REQUIRED)
+find_package(CHOLMOD REQUIRED)                    # cmake/FindCHOLMOD.cmake
+find_package(MPI COMPONENTS CXX)                  # sweeps; optional at build time
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
@@ -36,12 +47,13 @@ if(NOT GROOVE_GIT_DESCRIBE)
 endif()
 set(GROOVE_VERSION_STRING "${PROJECT_VERSION}+${GROOVE_GIT_DESCRIBE}")
 
-# The pipeline is the layout: geometry -> solver -> calibrate -> app.
+# The pipeline is the layout: geometry -> solver -> calibrate -> optimize -> app.
 option(GROOVE_GEOMETRY_ONLY "Build only the geometry layer (for working on it alone)" OFF)
 add_subdirectory(geometry)
 if(NOT GROOVE_GEOMETRY_ONLY)
   add_subdirectory(solver)
   add_subdirectory(calibrate)
+  add_subdirectory(optimize)
   add_subdirectory(app)
 endif()
 

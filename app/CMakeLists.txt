@@ -1,7 +1,7 @@
 # app: the `groove` command line, a thin shell over the libraries.
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(groove ${APP_SOURCES})
-target_link_libraries(groove PRIVATE groove::calibrate groove::solver groove::geometry
+target_link_libraries(groove PRIVATE groove::optimize groove::calibrate groove::solver groove::geometry
                       CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 target_compile_definitions(groove PRIVATE GROOVE_VERSION="${GROOVE_VERSION_STRING}")
 install(TARGETS groove RUNTIME DESTINATION bin)

@@ -10,6 +10,7 @@
 #include "groove/calibrate/reduced_dynamics.hpp"
 #include "groove/calibrate/reduced_model.hpp"
 #include "groove/geometry/parameter.hpp"
+#include "groove/optimize/target.hpp"
 
 namespace groove::app {
 namespace {
@@ -35,6 +36,11 @@ class TheoryCommand : public Command {
           "length")
         ->default_str("none");
     r.add("reduced", "profile-points", &profile_points_, "points of the printed profile");
+    r.add("reduced", "target-mu", &target_mu_,
+          "also invert the model: the kappa that gives this mu_M (with phi <= phi-max)", "-")
+        ->default_str("none");
+    r.add("reduced", "phi-max", &phi_max_, "largest phi allowed when inverting, 0 <= phi-max < 1",
+          "-");
     r.addFlag("output", "json", &json_, "print one JSON object on stdout");
     r.addFlag("simulate", "simulate", &simulate_,
               "also solve the 1D reduced dynamics (eq. eom_ldl_continuum) to stick-slip");
@@ -64,6 +70,15 @@ class TheoryCommand : public Command {
     if (reg_->given("profile-u")) require("profile-u", profile_u_, nonNegative());
     require("profile-points", profile_points_ >= 2 && profile_points_ <= 100000,
             "must be an integer in 2 <= profile-points <= 100000");
+    require("phi-max", phi_max_, halfOpen(0.0, 1.0));
+    if (reg_->given("target-mu")) {
+      GrooveDesign flat = g;
+      flat.phi = 0;
+      const ReducedModel flat_model(material_, friction_, loading_, flat, alpha_);
+      target_kappa_ = kappaForTarget(flat_model, target_mu_, phi_max_);  // throws when unreachable
+      const auto r = reachableRange(flat_model, phi_max_);
+      target_range_ = {r.mu_min, r.mu_max};
+    }
     require("start", start_ == "q0" || start_ == "rest", "must be 'q0' or 'rest'");
     dyn_.start = start_ == "rest" ? ReducedDynamicsOptions::Start::Rest
                                   : ReducedDynamicsOptions::Start::PostSlip;
@@ -101,6 +116,18 @@ class TheoryCommand : public Command {
     j["mu_M"] = m.muM();
     j["mu_M_approx"] = m.muMApprox();
     j["U_c"] = m.UOfStilde(m.Sc());
+    if (reg_->given("target-mu")) {
+      const double H = m.design().H, a = m.alpha();
+      // Two members of the family with this kappa: grooves deeper than alpha H
+      // (phi = kappa), and the widest grooves allowed (d = kappa alpha H / phi-max).
+      j["target"] = {{"mu_M", target_mu_},
+                     {"kappa", target_kappa_},
+                     {"reachable", target_range_},
+                     {"deep_design", {{"phi", target_kappa_}, {"depth_min", a * H}}},
+                     {"wide_design",
+                      {{"phi", phi_max_},
+                       {"depth", phi_max_ > 0 ? target_kappa_ * a * H / phi_max_ : 0.0}}}};
+    }
     j["stability"] = {{"S_tilde", S},
                       {"lambda_1", {l1.real(), l1.imag()}},
                       {"mode_1", toString(m.classify(S))},
@@ -198,6 +225,15 @@ class TheoryCommand : public Command {
     std::printf("  mode 1 at S~ = %.4g: lambda_1 = %.4g %+.4gi (%s)\n", st["S_tilde"].get<double>(),
                 st["lambda_1"][0].get<double>(), st["lambda_1"][1].get<double>(),
                 st["mode_1"].get<std::string>().c_str());
+    if (j.contains("target")) {
+      const auto& t = j["target"];
+      std::printf("  target mu_M %.6g needs kappa = %.6g (reachable %.6g..%.6g):\n"
+                  "    phi = %.6g with d >= %.6g, or phi = %.6g with d = %.6g\n",
+                  t["mu_M"].get<double>(), t["kappa"].get<double>(),
+                  t["reachable"][0].get<double>(), t["reachable"][1].get<double>(),
+                  t["deep_design"]["phi"].get<double>(), t["deep_design"]["depth_min"].get<double>(),
+                  t["wide_design"]["phi"].get<double>(), t["wide_design"]["depth"].get<double>());
+    }
     if (j.contains("profile")) {
       std::printf("  profile at U = %g (S~ = %.4g):\n     y            q_0            q_a\n",
                   j["profile"]["U"].get<double>(), j["profile"]["S_tilde"].get<double>());
@@ -231,6 +267,8 @@ class TheoryCommand : public Command {
   double s_eval_ = 0.5;
   double profile_u_ = 0;
   int profile_points_ = 11;
+  double target_mu_ = 0, phi_max_ = 0.75, target_kappa_ = 0;
+  std::vector<double> target_range_;
   bool json_ = false;
   bool simulate_ = false;
   std::string out_;

@@ -78,6 +78,16 @@ TEST_F(Cli, TheoryJsonMatchesTheClosedForm) {
   EXPECT_EQ(files(), 0u);
 }
 
+TEST_F(Cli, TargetMuIsInvertedToKappa) {
+  auto r = run("theory --target-mu 0.22 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const double kappa = j["target"]["kappa"].get<double>();
+  // the design it proposes gives the target back through the forward closed form
+  r = run("theory --phi " + std::to_string(kappa) + " --depth 1 --json");
+  EXPECT_NEAR(nlohmann::json::parse(r.out)["mu_M"].get<double>(), 0.22, 1e-6);
+}
+
 TEST_F(Cli, ConfigFileWithFlagsOverridingIt) {
   write("c.toml", "pext = 0.006\n[design]\nphi = 0.5\ndepth = 0.1\n[reduced]\nalpha = 0.2\n");
   auto j = nlohmann::json::parse(run("theory --config c.toml --json").out);
@@ -150,7 +160,9 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"theory --simulate --config bad_type2.toml", "pext"},
         Bad{"theory --simulate --config bad_table.toml", "nonsense"},
         Bad{"theory --simulate --config bad_section.toml", "pext"},
-        Bad{"theory --simulate --config malformed.toml", "config"}),
+        Bad{"theory --simulate --config malformed.toml", "config"},
+        Bad{"theory --target-mu 0.35", "0.282434"}, Bad{"theory --target-mu 0.1", "target-mu"},
+        Bad{"theory --target-mu 0.2 --phi-max 1", "phi-max"}),
     [](const auto& info) {
       std::string n = std::to_string(info.index) + "_";
       for (const char* c = info.param.args + 7; *c; ++c) n += std::isalnum(*c) ? *c : '_';

@@ -1,0 +1,8 @@
+# optimize: inverting the reduced model for a target mu_M and, with the design
+# issue, the NLopt search over groove width, depth and pillar count.
+file(GLOB OPTIMIZE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(groove_optimize ${OPTIMIZE_SOURCES})
+add_library(groove::optimize ALIAS groove_optimize)
+target_include_directories(groove_optimize PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(groove_optimize PUBLIC groove::calibrate groove::geometry
+                      PRIVATE NLopt::nlopt_cxx)

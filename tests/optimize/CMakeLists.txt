@@ -1,0 +1,1 @@
+groove_add_test(test_target SOURCES test_target.cpp LIBS groove::optimize)
