@@ -1,0 +1,28 @@
+#include "gmsh_session.hpp"
+
+#include <gmsh.h>
+
+namespace groove::detail {
+
+namespace {
+std::mutex& gmshMutex() {
+  static std::mutex m;
+  return m;
+}
+}  // namespace
+
+GmshSession::GmshSession(bool verbose) : lock_(gmshMutex()) {
+  gmsh::initialize(0, nullptr, /*readConfigFiles=*/false);
+  gmsh::option::setNumber("General.Terminal", verbose ? 1 : 0);
+  gmsh::option::setNumber("General.Verbosity", verbose ? 5 : 0);
+}
+
+GmshSession::~GmshSession() {
+  try {
+    gmsh::finalize();
+  } catch (...) {
+    // A destructor must not throw; gmsh's state is gone either way.
+  }
+}
+
+}  // namespace groove::detail
