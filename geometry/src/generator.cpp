@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 #include "gmsh_mesh.hpp"
 #include "gmsh_session.hpp"
@@ -18,6 +19,13 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // Segments shorter than this fraction of dx would be slivers that gmsh merges away.
 constexpr double kSliver = 1e-6;
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
 }  // namespace
 
 void validate(const GrooveDesign& g, const MeshOptions& o) {
@@ -32,14 +40,18 @@ void validate(const GrooveDesign& g, const MeshOptions& o) {
     // (A pillar of exactly 2 dx passes despite rounding.)
     const double max_lg = g.pitch() - 2.0 * o.dx + 1e-12 * g.pitch();
     require("groove-width", max_lg >= 2.0 * eps,
-            "pillars W/nx - groove-width must be at least 2 dx = " + std::to_string(2.0 * o.dx) +
-                " wide, but W/nx = " + std::to_string(g.pitch()) + " (lower nx or dx)");
-    require("groove-width", g.grooveWidth(), closedInterval(2.0 * eps, max_lg));
+            "pillars cannot be 2 dx wide: W/nx = " + fmt(g.pitch()) + " < 2 dx = " + fmt(2.0 * o.dx) +
+                " (lower nx or dx)");
+    const Range lg = closedInterval(2.0 * eps, max_lg);
+    require("groove-width", lg.contains(g.grooveWidth()),
+            fmt(g.grooveWidth()) + " (phi = " + fmt(g.phi) + ") is out of range; allowed: " +
+                lg.describe("groove-width") + " (phi <= " + fmt(max_lg * g.nx / g.W) +
+                "), so that pillars W/nx - groove-width are at least 2 dx wide");
   }
-  const double tets = 12.0 * static_cast<double>(detail::makeLayout(g, o).cells()) / (o.half ? 2.0 : 1.0);
+  const double tets = (o.half ? 6.0 : 12.0) * detail::makeLayout(g, o).cells();
   require("dx", tets <= static_cast<double>(o.max_tets),
-          "the mesh would have " + std::to_string(static_cast<long long>(tets)) +
-              " tetrahedra, more than the limit of " + std::to_string(o.max_tets) + " (raise dx)");
+          fmt(o.dx) + " gives " + fmt(tets) + " tetrahedra, more than the limit of " +
+              fmt(static_cast<double>(o.max_tets)) + " (raise dx, or grade the mesh)");
 }
 
 namespace {

@@ -15,12 +15,12 @@ std::vector<double> Axis::nodes(int s) const {
   return nodePositions(breaks[s], breaks[s + 1], size, cells[s]);
 }
 
-long long Layout::cells() const {
-  long long cross = 0;  // cells of the cross-section
+double Layout::cells() const {
+  double cross = 0.0;  // cells of the cross-section
   for (int j = 0; j < z.segments(); ++j)
     for (int i = 0; i < x.segments(); ++i)
-      if (j >= z_d || pillar[i]) cross += x.cells[i] * z.cells[j];
-  return cross * y.totalCells();
+      if (j >= z_d || pillar[i]) cross += static_cast<double>(x.cells[i]) * z.cells[j];
+  return cross * static_cast<double>(y.totalCells());
 }
 
 namespace {

@@ -29,8 +29,9 @@ struct Layout {
   std::vector<char> pillar;  ///< per x segment: solid below z = d
   int z_d = 0;               ///< index in z.breaks of the groove floor (0 when flat)
 
-  /// Hexahedral cells of the half model; each becomes 6 tetrahedra.
-  long long cells() const;
+  /// Hexahedral cells of the half model; each becomes 6 tetrahedra. A double: for
+  /// a tiny dx this is a size estimate that must not overflow.
+  double cells() const;
 };
 
 /// The layout of a design that validate(design, options) accepts, apart from the

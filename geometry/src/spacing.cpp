@@ -35,7 +35,8 @@ double SizeField::operator()(double s) const {
 
 long long cellCount(double a, double b, const SizeField& h, int min_cells) {
   const double cells = h.uniform() ? (b - a) / h.dx : cumulative(a, b, h).back();
-  return std::max<long long>(min_cells, std::llround(cells));
+  // Clamped so that an absurd dx still gives a count (rejected later), not overflow.
+  return std::max<long long>(min_cells, std::llround(std::min(cells, 1e12)));
 }
 
 std::vector<double> nodePositions(double a, double b, const SizeField& h, long long n) {

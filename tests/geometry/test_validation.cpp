@@ -70,7 +70,9 @@ TEST(MeshValidation, NamesTheBadMeshOption) {
   EXPECT_EQ(with([](MeshOptions& o) { o.dx = 0.0; }), "dx");
   EXPECT_EQ(with([](MeshOptions& o) { o.dx = 0.6; }), "dx");  // > H/2
   EXPECT_EQ(with([](MeshOptions& o) { o.dx = std::nan(""); }), "dx");
-  EXPECT_EQ(with([](MeshOptions& o) { o.dx = 1e-3; }), "dx");  // ~1e9 tets: over max_tets
+  EXPECT_EQ(with([](MeshOptions& o) { o.dx = 1e-3; }), "dx");  // ~1e10 tets: over max_tets
+  EXPECT_EQ(with([](MeshOptions& o) { o.dx = 1e-300; }), "dx");  // no overflow either
+  EXPECT_EQ(with([](MeshOptions& o) { o.dx = 1e-300; o.grading = 1.2; }), "dx");
   EXPECT_EQ(with([](MeshOptions& o) { o.grading = 0.9; }), "grading");
   EXPECT_EQ(with([](MeshOptions& o) { o.grading = 2.0; }), "grading");
   EXPECT_EQ(with([](MeshOptions& o) { o.dx_max = 0.5 * o.dx; }), "dx-max");

@@ -33,7 +33,9 @@ struct MeshOptions {
 void validate(const GrooveDesign& design, const MeshOptions& options);
 
 /// Validates, meshes with gmsh and returns the tetrahedral mesh with its physical
-/// groups (mesh.hpp): nodes 0-based, tets positively oriented, faces outward.
+/// groups (mesh.hpp): nodes 0-based, tets positively oriented, faces outward. `faces`
+/// has every group name, empty where absent ("groove" of a flat block); "symmetry"
+/// only for a half mesh. Serialised with every other gmsh use (one at a time).
 Mesh generateMesh(const GrooveDesign& design, const MeshOptions& options);
 
 }  // namespace groove
