@@ -19,5 +19,6 @@ class Command {
 };
 
 std::unique_ptr<Command> makeTheoryCommand();
+std::unique_ptr<Command> makeMeshCommand();
 
 }  // namespace groove::app

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   };
   add("theory", "reduced model: closed forms (S_c, mu_M, growth rates, profiles) and, with "
                 "--simulate, its 1D stick-slip dynamics", makeTheoryCommand());
+  add("mesh", "parametric gmsh mesh of the grooved block (.msh 4.1 or 2.2)", makeMeshCommand());
 
   try {
     app.parse(argc, argv);

@@ -174,3 +174,37 @@ TEST_F(Cli, UnwritableOutputIsRefusedBeforeAnyWork) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("out"), std::string::npos);
 }
+
+// groove mesh: the counts of a uniform flat block, and bad geometry refused
+// before anything is written.
+TEST_F(Cli, MeshJsonCountsTheUniformFlatBlock) {
+  const Result r = run("mesh --phi 0 --depth 0 --L 1 --dx 0.25 --out b.msh --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["nodes"].get<int>(), 5 * 5 * 5);
+  EXPECT_EQ(j["tetrahedra"].get<int>(), 6 * 4 * 4 * 4);
+  EXPECT_NEAR(j["volume"].get<double>(), 1.0, 1e-12);
+  EXPECT_NEAR(j["contact_area"].get<double>(), 1.0, 1e-12);
+  EXPECT_TRUE(fs::exists(dir_ / "b.msh"));
+}
+
+class BadMesh : public Cli, public ::testing::WithParamInterface<Bad> {};
+
+TEST_P(BadMesh, ExitsWithStatus2AndLeavesNoFile) {
+  const Result r = run(GetParam().args);
+  EXPECT_EQ(r.status, 2) << GetParam().args << "\n" << r.err;
+  EXPECT_NE(r.err.find(GetParam().names), std::string::npos) << r.err;
+  EXPECT_EQ(files(), 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Catalogue, BadMesh,
+    ::testing::Values(Bad{"mesh --phi 1 --dx 0.05 --out m.msh", "phi"},
+                      Bad{"mesh --phi 0.5 --dx 0.1 --out m.msh", "groove-width"},
+                      Bad{"mesh --nx 0 --dx 0.05 --out m.msh", "nx"},
+                      Bad{"mesh --depth 1 --dx 0.05 --out m.msh", "depth"},
+                      Bad{"mesh --dx -0.1 --out m.msh", "dx"},
+                      Bad{"mesh --dx 0.05 --msh-version 3 --out m.msh", "msh-version"},
+                      Bad{"mesh --dx 0.05 --out /nonexistent-dir/m.msh", "out"},
+                      Bad{"mesh --dx 0.05", "--out"}),
+    [](const auto& info) { return "case" + std::to_string(info.index); });
