@@ -20,5 +20,6 @@ class Command {
 
 std::unique_ptr<Command> makeTheoryCommand();
 std::unique_ptr<Command> makeMeshCommand();
+std::unique_ptr<Command> makeSimulateCommand();
 
 }  // namespace groove::app

@@ -29,6 +29,8 @@ int main(int argc, char** argv) {
   };
   add("theory", "reduced model: closed forms (S_c, mu_M, growth rates, profiles) and, with "
                 "--simulate, its 1D stick-slip dynamics", makeTheoryCommand());
+  add("simulate", "3D FEM stick-slip run: relaxation under P_ext, then the push to periodic "
+                  "stick-slip (F_T/F_N, S~, mu_M, S_c)", makeSimulateCommand());
   add("mesh", "parametric gmsh mesh of the grooved block (.msh 4.1 or 2.2)", makeMeshCommand());
 
   try {

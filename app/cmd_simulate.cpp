@@ -1,0 +1,221 @@
+// groove simulate: the 3D FEM stick-slip run (relaxation, then the push).
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "command.hpp"
+#include "common.hpp"
+#include "groove/geometry/generator.hpp"
+#include "groove/geometry/parameter.hpp"
+#include "groove/solver/explicit_integrator.hpp"
+#include "groove/solver/relaxation.hpp"
+#include "groove/solver/simulation.hpp"
+
+namespace groove::app {
+namespace {
+
+std::vector<double> parseList(const std::string& name, const std::string& text) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      std::size_t pos;
+      v.push_back(std::stod(item, &pos));
+      require(name, pos == item.size(), "'" + item + "' is not a number");
+    } catch (const std::logic_error&) {
+      throw ParameterError(name, "parameter '" + name + "': '" + item + "' is not a number");
+    }
+    require(name, v.back(), nonNegative());
+  }
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+class SimulateCommand : public Command {
+ public:
+  void setup(CLI::App& cmd) override {
+    reg_ = std::make_unique<ParamRegistry>(cmd);
+    auto& r = *reg_;
+    r.addConfigOption();
+    addLoading(r, loading_);
+    addDesign(r, design_);
+    addMaterial(r, material_);
+    addFriction(r, friction_);
+    r.add("mesh", "dx", &mesh_.dx, "cell size at the contact face and plate edge", "length");
+    r.add("mesh", "grading", &mesh_.grading, "cell growth ratio away from contact and plate edge",
+          "-");
+    r.add("mesh", "dx-max", &mesh_.dx_max, "largest graded cell (0: no cap)", "length");
+    r.addFlag("mesh", "half", &mesh_.half, "solve the half model x in [0, W/2] (symmetric designs)");
+    r.add("integrator", "integrator", &integrator_, "time integrator: explicit (the reference)");
+    r.add("integrator", "dt", &explicit_.dt, "fixed time step (0: the stable step)", "time");
+    r.add("integrator", "safety", &explicit_.safety, "fraction of the stable step, 0 < safety <= 1",
+          "-");
+    r.add("integrator", "t-ramp", &explicit_.t_ramp,
+          "time over which the plate accelerates to V (-1: eta_t/E1)", "time");
+    r.add("run", "cycles", &sim_.cycles, "stop after this many bulk slips (0: no bound)");
+    r.add("run", "u-max", &sim_.u_max, "stop at this plate displacement (0: no bound)", "length");
+    r.add("run", "max-steps", &max_steps_, "stop after this many steps (0: no bound)");
+    r.add("run", "periodic-tol", &sim_.analysis.periodic_tol,
+          "relative spread of successive mu_M peaks that counts as periodic", "-");
+    r.addFlag("run", "no-periodic-stop", &no_periodic_stop_, "run on once periodic");
+    r.add("output", "out", &out_, "HDF5 run file (an .xdmf for ParaView is written beside it)");
+    r.add("output", "snapshot-u", &snapshots_,
+          "field snapshots at these plate displacements U [length], comma separated");
+    r.addFlag("output", "json", &json_, "print one JSON summary object on stdout");
+  }
+
+  int run() override {
+    // 1. Everything validated before any work.
+    reg_->applyConfig();
+    const GrooveDesign g = design_.resolve(*reg_);
+    material_.validate();
+    friction_.validate();
+    loading_.validate();
+    validate(g, mesh_);
+    require("integrator", integrator_ == "explicit",
+            "must be 'explicit' (the implicit adaptive integrator is not built yet)");
+    require("max-steps", max_steps_ >= 0, "must be >= 0");
+    require("cycles", sim_.cycles >= 0, "must be >= 0");
+    require("u-max", sim_.u_max, nonNegative());
+    require("cycles", sim_.cycles > 0 || sim_.u_max > 0 || max_steps_ > 0 || !no_periodic_stop_,
+            "a run needs a bound: cycles, u-max, max-steps or the periodic stop");
+    require("safety", explicit_.safety, Range{0.0, 1.0, true, false});
+    require("dt", explicit_.dt, nonNegative());
+    sim_.snapshot_U = parseList("snapshot-u", snapshots_);
+    sim_.max_steps = max_steps_;
+    sim_.stop_when_periodic = !no_periodic_stop_;
+    sim_.analysis.v_rapid = 5.0 * loading_.V;
+    sim_.analysis.validate();
+    if (!out_.empty()) requireWritable("out", out_);
+
+    // 2. Mesh, model, relaxation.
+    const bool tty = isatty(STDERR_FILENO);
+    auto say = [&](const std::string& s) {
+      if (!json_ || tty) std::fprintf(stderr, "%s\n", s.c_str());
+    };
+    const BlockModel block(generateMesh(g, mesh_), g, material_, friction_, loading_);
+    say("mesh: " + std::to_string(block.mesh().numNodes()) + " nodes, " +
+        std::to_string(block.mesh().numTets()) + " tetrahedra" + (mesh_.half ? " (half model)" : ""));
+    const RelaxationResult relaxed = relax(block);
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "relaxation: %d iterations, %d of %zu contact nodes slip, %d open; "
+                  "F_T/F_N at U = 0: %.4f", relaxed.iterations, relaxed.slipping,
+                  block.contact().nodes.size(), relaxed.open,
+                  relaxed.plate_force / block.normalForce());
+    say(buf);
+    ExplicitIntegrator in(block, relaxed, explicit_);
+    const auto& st = in.stable();
+    std::snprintf(buf, sizeof buf,
+                  "explicit dt = %.4g (stable: bulk %.4g [omega_max %.4g, damping %.4g], "
+                  "friction %.4g; safety %.2f)", in.dt(), st.bulk, st.omega_max, st.damping,
+                  st.friction, explicit_.safety);
+    say(buf);
+
+    // 3. The push.
+    RunFile runfile;
+    StickSlipAnalysis analysis(sim_.analysis);
+    auto last = std::chrono::steady_clock::now();
+    const auto start = last;
+    auto progress = [&](const Sample& s, const StickSlipAnalysis& a, long steps) {
+      if (!tty || steps % 64) return;
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last < std::chrono::seconds(1)) return;
+      last = now;
+      const double el = std::chrono::duration<double>(now - start).count();
+      const double eta = sim_.u_max > 0 ? el * (sim_.u_max - s.U) / std::max(s.U, 1e-300) : -1;
+      std::fprintf(stderr,
+                   "\r  U/L %.3e  cycles %d  mu_M %s  F_T/F_N %.4f  S~ %.3f  %.0f steps/s  ETA %s   ",
+                   s.U / g.L, a.cycles(), a.muM() ? std::to_string(*a.muM()).substr(0, 6).c_str() : "-",
+                   s.FT_FN, s.S_tilde, steps / el,
+                   eta >= 0 ? (std::to_string(int(eta)) + " s").c_str() : "-");
+    };
+    const SimulationResult res = runStickSlip(block, in, sim_, analysis, out_.empty() ? nullptr : &runfile, progress);
+    if (tty) std::fprintf(stderr, "\n");
+
+    // 4. Report.
+    const Energies e = in.energies();
+    nlohmann::json j;
+    j["stop_reason"] = res.stop_reason;
+    j["finished"] = res.finished;
+    j["diverged"] = res.diverged;
+    j["steps"] = res.steps;
+    j["wall_s"] = res.wall_s;
+    j["dt"] = in.dt();
+    j["stable_dt"] = {{"bulk", st.bulk}, {"friction", st.friction}};
+    j["nodes"] = block.mesh().numNodes();
+    j["tetrahedra"] = block.mesh().numTets();
+    j["half"] = mesh_.half;
+    j["relaxation"] = {{"iterations", relaxed.iterations},
+                       {"slipping", relaxed.slipping},
+                       {"open", relaxed.open},
+                       {"FT_FN", relaxed.plate_force / block.normalForce()}};
+    j["cycles"] = analysis.cycles();
+    j["periodic"] = analysis.periodic();
+    j["mu_M"] = analysis.muM() ? nlohmann::json(*analysis.muM()) : nlohmann::json(nullptr);
+    j["S_c"] = analysis.Sc() ? nlohmann::json(*analysis.Sc()) : nlohmann::json(nullptr);
+    j["energy"] = {{"kinetic", e.kinetic}, {"elastic", e.elastic}, {"viscous", e.viscous},
+                   {"friction", e.friction}, {"plate_work", e.plate_work},
+                   {"pressure_work", e.pressure_work}, {"contact_work", e.contact_work},
+                   {"relative_residual", e.relativeResidual()}};
+    for (const auto& ev : analysis.events())
+      j["events"].push_back({{"U", ev.U}, {"mu_peak", ev.mu_peak}, {"S_c", ev.S_c},
+                             {"S_onset", ev.S_onset}, {"brp_count", ev.brp_count}});
+    if (!out_.empty()) {
+      runfile.parameters = parameterAttributes(*reg_);
+      runfile.parameters["model"] = std::string("fem-3d");
+      runfile.parameters["dt_used"] = in.dt();
+      runfile.events = analysis.events();
+      runfile.summary = {{"mu_M", analysis.muM().value_or(NAN)},
+                         {"S_c", analysis.Sc().value_or(NAN)},
+                         {"cycles", (long long)analysis.cycles()},
+                         {"periodic", (long long)analysis.periodic()},
+                         {"steps", (long long)res.steps},
+                         {"wall_s", res.wall_s},
+                         {"stop_reason", res.stop_reason},
+                         {"energy_residual", e.relativeResidual()}};
+      RowMatrix nodes = block.mesh().nodes;
+      IndexMatrix cells = block.mesh().tets.cast<long long>();
+      runfile.setMesh(nodes, cells, "Tetrahedron");
+      runfile.write(out_);
+      j["out"] = out_;
+    }
+    if (json_) std::cout << j.dump(2) << "\n";
+    else {
+      std::printf("%s after %ld steps, %.1f s: cycles %d, periodic %s, mu_M %s, S_c %s\n",
+                  res.stop_reason.c_str(), res.steps, res.wall_s, analysis.cycles(),
+                  analysis.periodic() ? "yes" : "no", j["mu_M"].dump().c_str(), j["S_c"].dump().c_str());
+      for (const auto& ev : analysis.events())
+        std::printf("  bulk slip at U/L = %.4e: mu_peak %.5f, S_c %.4f\n", ev.U / g.L, ev.mu_peak, ev.S_c);
+      std::printf("  energy balance residual %.2e of the plate work\n", e.relativeResidual());
+    }
+    if (res.diverged) {
+      std::cerr << "groove simulate: " << res.stop_reason << "\n";
+      return kExitFailure;
+    }
+    return 0;
+  }
+
+ private:
+  std::unique_ptr<ParamRegistry> reg_;
+  Material material_;
+  Friction friction_;
+  Loading loading_;
+  DesignInput design_;
+  MeshOptions mesh_{1.0 / 12.0};
+  ExplicitOptions explicit_;
+  SimulationOptions sim_;
+  std::string integrator_ = "explicit", out_, snapshots_;
+  int max_steps_ = 0;
+  bool json_ = false, no_periodic_stop_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> makeSimulateCommand() { return std::make_unique<SimulateCommand>(); }
+
+}  // namespace groove::app

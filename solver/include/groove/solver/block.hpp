@@ -1,0 +1,64 @@
+#pragma once
+// BlockModel: the paper's set-up wired together (the System of FrictionQPotFEM):
+// the meshed block, its Kelvin-Voigt bulk, the top pressure, the rigid plate on
+// y = 0, H/2 <= z <= H (prescribed u_y, free x and z), the symmetry face of the
+// half model (u_x = 0) and the contact face (pillar bottoms, unilateral contact
+// and friction). Integrators and the relaxation work on it; nothing here
+// depends on time stepping.
+//
+// Every reported quantity is for the whole block: forces, energies and areas of
+// a half model are doubled (`report_factor`); S~ is a ratio and needs nothing.
+#include <Eigen/Core>
+#include <vector>
+
+#include "groove/geometry/design.hpp"
+#include "groove/geometry/mesh.hpp"
+#include "groove/solver/fem/kelvin_voigt.hpp"
+#include "groove/solver/friction_law.hpp"
+#include "groove/solver/physics.hpp"
+
+namespace groove {
+
+/// Contact nodes with their tributary areas (a third of each contact triangle).
+struct ContactFace {
+  std::vector<int> nodes;
+  Eigen::VectorXd area;
+  double total_area = 0;
+};
+
+class BlockModel {
+ public:
+  BlockModel(Mesh mesh, const GrooveDesign& design, const Material& material,
+             const Friction& friction, const Loading& loading);
+
+  const Mesh& mesh() const { return mesh_; }
+  const GrooveDesign& design() const { return design_; }
+  const Loading& loading() const { return loading_; }
+  const FrictionLaw& law() const { return law_; }
+  const fem::KelvinVoigt& bulk() const { return bulk_; }
+  const Eigen::VectorXd& mass() const { return mass_; }          ///< lumped, per dof
+  const Eigen::VectorXd& pressureForce() const { return f_p_; }  ///< top pressure loads
+  const ContactFace& contact() const { return contact_; }
+  const std::vector<int>& plateNodes() const { return plate_; }
+  const std::vector<int>& symmetryNodes() const { return symmetry_; }
+  int numDofs() const { return bulk_.numDofs(); }
+  double reportFactor() const { return mesh_.half ? 2.0 : 1.0; }
+  /// F_N = P_ext L W of the whole block.
+  double normalForce() const { return loading_.pext * design_.L * design_.W; }
+  /// Prescribed dofs that never move: u_y of the plate (offset by U), u_x of symmetry.
+  /// Returns a mask over dofs: 1 for plate y, 2 for symmetry x, 0 otherwise.
+  const std::vector<char>& constraintMask() const { return mask_; }
+
+ private:
+  Mesh mesh_;
+  GrooveDesign design_;
+  Loading loading_;
+  FrictionLaw law_;
+  fem::KelvinVoigt bulk_;
+  Eigen::VectorXd mass_, f_p_;
+  ContactFace contact_;
+  std::vector<int> plate_, symmetry_;
+  std::vector<char> mask_;
+};
+
+}  // namespace groove

@@ -1,0 +1,30 @@
+#pragma once
+// Integrator: what the stick-slip driver needs from a time integrator of the
+// block (explicit reference now; the implicit adaptive one plugs in the same way).
+#include <Eigen/Core>
+#include <string>
+
+#include "groove/solver/stick_slip.hpp"
+
+namespace groove {
+
+struct Energies;
+
+class Integrator {
+ public:
+  virtual ~Integrator() = default;
+  virtual void step() = 0;                 ///< one accepted step
+  virtual double t() const = 0;
+  virtual long steps() const = 0;
+  virtual double lastDt() const = 0;
+  virtual Sample observe() const = 0;      ///< observables after the last step
+  virtual Energies energies() const = 0;
+  virtual std::string diagnose() const = 0;  ///< empty while the state is finite
+  virtual const Eigen::VectorXd& u() const = 0;
+  virtual const Eigen::VectorXd& v() const = 0;
+  virtual const Eigen::VectorXd& a() const = 0;
+  virtual const Eigen::VectorXd& contactNormalForce() const = 0;   ///< per contact node
+  virtual const Eigen::MatrixX2d& contactFriction() const = 0;     ///< per contact node
+};
+
+}  // namespace groove

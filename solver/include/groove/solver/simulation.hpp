@@ -1,0 +1,47 @@
+#pragma once
+// runStickSlip: the time loop of `groove simulate`, the same for every integrator.
+// Each accepted step feeds the StickSlipAnalysis; samples go to the run file when
+// something changed (so a million quiet explicit steps do not fill the disk);
+// the run stops on the first of: the requested bulk slips, periodic stick-slip,
+// u-max, max-steps, divergence (with a diagnosis), or a stop request.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "groove/solver/block.hpp"
+#include "groove/solver/integrator.hpp"
+#include "groove/solver/run_file.hpp"
+#include "groove/solver/stick_slip.hpp"
+
+namespace groove {
+
+struct SimulationOptions {
+  int cycles = 0;                 ///< stop after this many bulk slips (0: no bound)
+  bool stop_when_periodic = true;
+  double u_max = 0;               ///< 0: no bound
+  long max_steps = 0;             ///< 0: no bound
+  double sample_dU = 0;           ///< store a sample at least every sample_dU of U (0: L 1e-5)
+  std::vector<double> snapshot_U;  ///< field snapshots at these plate displacements
+  double energy_check_tol = 0.01;  ///< reported, and a run whose balance breaks 100x stops
+  StickSlipOptions analysis{};     ///< v_rapid 0 means 5 V
+};
+
+struct SimulationResult {
+  std::string stop_reason;
+  bool finished = false, diverged = false;
+  long steps = 0;
+  double wall_s = 0, t = 0;
+  double energy_residual = 0;  ///< relative, at the end
+};
+
+using ProgressFn = std::function<void(const Sample&, const StickSlipAnalysis&, long steps)>;
+
+SimulationResult runStickSlip(const BlockModel& block, Integrator& integrator,
+                              const SimulationOptions& opt, StickSlipAnalysis& analysis,
+                              RunFile* run, const ProgressFn& progress = {});
+
+/// Nodal fields of the current state for a snapshot: displacement, velocity,
+/// acceleration (volume) and slip_velocity, p, sigma_f_over_p (contact nodes).
+FieldSnapshot snapshot(const BlockModel& block, const Integrator& integrator);
+
+}  // namespace groove

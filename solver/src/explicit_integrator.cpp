@@ -1,0 +1,166 @@
+#include "groove/solver/explicit_integrator.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "groove/geometry/parameter.hpp"
+#include "groove/solver/contact.hpp"
+
+namespace groove {
+
+double Energies::relativeResidual() const {
+  return std::abs(residual()) / std::max(std::abs(plate_work), 1e-300);
+}
+
+StableStep ExplicitIntegrator::stableStep(const BlockModel& block, const Eigen::VectorXd& f_z,
+                                          double safety) {
+  StableStep s;
+  const auto& m = block.mass();
+  auto gershgorin = [&](const fem::SparseMatrix& A) {
+    Eigen::VectorXd row = Eigen::VectorXd::Zero(A.rows());
+    for (int c = 0; c < A.outerSize(); ++c)
+      for (fem::SparseMatrix::InnerIterator it(A, c); it; ++it) row[it.row()] += std::abs(it.value());
+    return row.cwiseQuotient(m).maxCoeff();
+  };
+  const double w2 = gershgorin(block.bulk().stiffness());
+  s.damping = gershgorin(block.bulk().viscosity());
+  s.omega_max = std::sqrt(w2);
+  s.bulk = (std::sqrt(s.damping * s.damping + 4.0 * w2) - s.damping) / w2;
+  const auto& f = block.law().parameters();
+  s.friction = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < f_z.size(); ++i)
+    if (f_z[i] > 0)
+      s.friction = std::min(s.friction, m[3 * block.contact().nodes[i]] * f.vc /
+                                            ((f.mu_s - f.mu_k) * f_z[i]));
+  s.dt = safety * std::min(s.bulk, s.friction);
+  return s;
+}
+
+ExplicitIntegrator::ExplicitIntegrator(const BlockModel& block, const RelaxationResult& relaxed,
+                                       ExplicitOptions opt)
+    : block_(block), opt_(opt) {
+  require("safety", opt_.safety, Range{0.0, 1.0, true, false});
+  require("dt", opt_.dt, nonNegative());
+  stable_ = stableStep(block, relaxed.f_z, opt_.safety);
+  dt_ = opt_.dt > 0 ? opt_.dt : stable_.dt;
+  const auto& mat = block.bulk().material();
+  drive_ = PlateDrive{block.loading().V, opt_.t_ramp < 0 ? mat.etaT() / mat.E1() : opt_.t_ramp};
+  u_ = relaxed.u;
+  v_ = Eigen::VectorXd::Zero(block.numDofs());
+  a_ = v_;
+  zero_ = v_;
+  fz_ = relaxed.f_z;
+  ft_ = relaxed.f_t;
+  e_.elastic = block.bulk().elasticEnergy(u_) * block.reportFactor();
+  e_.initial = e_.elastic;
+}
+
+void ExplicitIntegrator::step() {
+  const auto& m = block_.mass();
+  const auto& fp = block_.pressureForce();
+  const double dt = dt_;
+  // 1. Predictor from the bulk forces (viscosity at the old half step).
+  if (opt_.energies) {
+    block_.bulk().internalForce(u_, zero_, f_el_);
+    block_.bulk().internalForce(zero_, v_, f_v_);
+    f_el_ += f_v_;
+  } else {
+    block_.bulk().internalForce(u_, v_, f_el_);
+  }
+  vstar_ = v_ + dt * (fp - f_el_).cwiseQuotient(m);
+  a_ = v_;  // old half-step velocity, turned into the acceleration below
+  Eigen::VectorXd& v = v_;
+  v = vstar_;
+  // 2. Kinematic constraints.
+  for (int n : block_.symmetryNodes()) v[3 * n] = 0.0;
+  const double U1 = drive_.displacement(t_ + dt);
+  double FT = 0, plate_power = 0;
+  for (int n : block_.plateNodes()) {
+    const int d = 3 * n + 1;
+    v[d] = (U1 - u_[d]) / dt;
+    const double R = m[d] * (v[d] - vstar_[d]) / dt;
+    FT += R;
+    plate_power += R * v[d];
+  }
+  const auto& c = block_.contact();
+  const auto& f = block_.law().parameters();
+  double friction_power = 0, contact_power = 0;
+  for (std::size_t i = 0; i < c.nodes.size(); ++i) {
+    const int n = c.nodes[i];
+    const double mi = m[3 * n];
+    // normal: no penetration of z = 0; tangential: friction implicit in the node's velocity
+    const NormalContact nc = normalContact(u_[3 * n + 2], v[3 * n + 2], dt, mi);
+    v[3 * n + 2] = nc.v_z;
+    const double fz = nc.f_z;
+    fz_[i] = fz;
+    contact_power += fz * v[3 * n + 2];
+    const Eigen::Vector2d vs(v[3 * n], v[3 * n + 1]);
+    const double s_star = vs.norm();
+    const double s = solveFriction(s_star, dt * fz / mi, f).s;
+    const Eigen::Vector2d vt = s_star > 0 ? Eigen::Vector2d(vs * (s / s_star)) : vs;
+    const Eigen::Vector2d F = mi * (vt - vs) / dt;  // friction force on the block
+    ft_.row(i) = F.transpose();
+    v[3 * n] = vt[0];
+    v[3 * n + 1] = vt[1];
+    friction_power -= F.dot(vt);
+  }
+  // 3. Update and account.
+  const double r = block_.reportFactor();
+  if (opt_.energies) {
+    e_.viscous += r * dt * v.dot(f_v_);
+    e_.plate_work += r * dt * plate_power;
+    e_.pressure_work += r * dt * fp.dot(v);
+    e_.contact_work += r * dt * contact_power;
+    e_.friction += r * dt * friction_power;
+  }
+  a_ = (v - a_) / dt;
+  u_ += dt * v;
+  for (int n : block_.plateNodes()) u_[3 * n + 1] = U1;  // exactly U(t), not a sum of steps
+  t_ += dt;
+  ++steps_;
+  FT_ = FT;
+}
+
+Sample ExplicitIntegrator::observe() const {
+  Sample s;
+  s.t = t_;
+  s.U = drive_.displacement(t_);
+  s.FT_FN = FT_ * block_.reportFactor() / block_.normalForce();
+  const auto& c = block_.contact();
+  const auto& law = block_.law();
+  double slip = 0, vmax = 0;
+  for (std::size_t i = 0; i < c.nodes.size(); ++i) {
+    const int n = c.nodes[i];
+    const double vt = std::hypot(v_[3 * n], v_[3 * n + 1]);
+    if (law.slipping(vt)) slip += c.area[i];
+    vmax = std::max(vmax, vt);
+  }
+  s.S_tilde = std::min(1.0, slip / c.total_area);
+  s.v_max = vmax;
+  return s;
+}
+
+Energies ExplicitIntegrator::energies() const {
+  Energies e = e_;
+  const double r = block_.reportFactor();
+  e.elastic = r * block_.bulk().elasticEnergy(u_);
+  e.kinetic = r * 0.5 * v_.cwiseProduct(v_).dot(block_.mass());
+  return e;
+}
+
+std::string ExplicitIntegrator::diagnose() const {
+  for (int d = 0; d < u_.size(); ++d) {
+    if (std::isfinite(u_[d]) && std::isfinite(v_[d])) continue;
+    const int n = d / 3;
+    std::ostringstream s;
+    s << (std::isfinite(u_[d]) ? "velocity" : "displacement") << " component " << "xyz"[d % 3]
+      << " of node " << n << " at (" << block_.mesh().nodes(n, 0) << ", "
+      << block_.mesh().nodes(n, 1) << ", " << block_.mesh().nodes(n, 2) << ") is "
+      << (std::isfinite(u_[d]) ? v_[d] : u_[d]) << " at step " << steps_ << ", t = " << t_;
+    return s.str();
+  }
+  return "";
+}
+
+}  // namespace groove

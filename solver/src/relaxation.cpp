@@ -1,0 +1,194 @@
+#include "groove/solver/relaxation.hpp"
+
+#include <Eigen/SparseCholesky>
+#include <cmath>
+#include <stdexcept>
+
+namespace groove {
+
+namespace {
+// K restricted to the free dofs (map[dof] >= 0).
+fem::SparseMatrix restrict(const fem::SparseMatrix& K, const std::vector<int>& map, int nfree) {
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(K.nonZeros());
+  for (int c = 0; c < K.outerSize(); ++c) {
+    if (map[c] < 0) continue;
+    for (fem::SparseMatrix::InnerIterator it(K, c); it; ++it)
+      if (map[it.row()] >= 0) t.emplace_back(map[it.row()], map[c], it.value());
+  }
+  fem::SparseMatrix A(nfree, nfree);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+}  // namespace
+
+RelaxationResult relax(const BlockModel& block, const RelaxationOptions& opt) {
+  const fem::SparseMatrix K = block.bulk().stiffness();
+  const int ndof = block.numDofs();
+  const auto& contact = block.contact();
+  const int nc = static_cast<int>(contact.nodes.size());
+  const double mu_s = block.law().parameters().mu_s;
+  const auto& mask = block.constraintMask();
+  const Eigen::VectorXd& fp = block.pressureForce();
+
+  RelaxationResult r;
+  r.state.assign(nc, 'c');
+  r.f_z = Eigen::VectorXd::Zero(nc);
+  r.f_t = Eigen::MatrixX2d::Zero(nc, 2);  // lambda: tangential substrate force
+  r.u = Eigen::VectorXd::Zero(ndof);
+  std::vector<char> open(nc, 0);
+
+  // Tangential penalty of the augmented Lagrangian, scaled to the stiffness.
+  double kt = 0;
+  for (int n : contact.nodes) kt += K.coeff(3 * n, 3 * n) + K.coeff(3 * n + 1, 3 * n + 1);
+  kt *= opt.penalty / (2.0 * nc);
+
+  std::vector<int> map(ndof);
+  Eigen::SimplicialLDLT<fem::SparseMatrix> ldlt;
+  int nfree = 0;
+  bool refactor = true;
+  for (r.iterations = 1; r.iterations <= opt.max_iterations; ++r.iterations) {
+    if (refactor) {
+      std::vector<char> fixed(ndof, 0);
+      for (int d = 0; d < ndof; ++d) fixed[d] = mask[d] != 0;
+      for (int i = 0; i < nc; ++i)
+        if (!open[i]) fixed[3 * contact.nodes[i] + 2] = 1;
+      nfree = 0;
+      for (int d = 0; d < ndof; ++d) map[d] = fixed[d] ? -1 : nfree++;
+      fem::SparseMatrix A = restrict(K, map, nfree);
+      for (int i = 0; i < nc; ++i)
+        if (!open[i])
+          for (int k = 0; k < 2; ++k) {
+            const int d = map[3 * contact.nodes[i] + k];
+            if (d >= 0) A.coeffRef(d, d) += kt;
+          }
+      ldlt.compute(A);
+      if (ldlt.info() != Eigen::Success)
+        throw std::runtime_error("relaxation: the constrained stiffness is singular");
+      ++r.factorizations;
+      refactor = false;
+    }
+    Eigen::VectorXd f = fp;
+    for (int i = 0; i < nc; ++i)
+      for (int k = 0; k < 2; ++k) f[3 * contact.nodes[i] + k] += r.f_t(i, k);
+    Eigen::VectorXd rhs(nfree);
+    for (int d = 0; d < ndof; ++d)
+      if (map[d] >= 0) rhs[map[d]] = f[d];
+    const Eigen::VectorXd x = ldlt.solve(rhs);
+    for (int d = 0; d < ndof; ++d) r.u[d] = map[d] >= 0 ? x[map[d]] : 0.0;
+
+    // Normal forces from equilibrium at the fixed z dofs; Uzawa update of lambda.
+    const Eigen::VectorXd Ku = K * r.u;
+    double fz_max = 0, change = 0, u_stick = 0;
+    bool opened = false;
+    for (int i = 0; i < nc; ++i) {
+      const int n = contact.nodes[i];
+      if (open[i]) {
+        if (r.u[3 * n + 2] < 0) { open[i] = 0; opened = true; }
+        r.f_z[i] = 0;
+        continue;
+      }
+      const double fz = Ku[3 * n + 2] - fp[3 * n + 2];
+      if (fz < 0) {
+        open[i] = 1;
+        opened = true;
+        r.f_t.row(i).setZero();
+      }
+      r.f_z[i] = std::max(fz, 0.0);
+      fz_max = std::max(fz_max, r.f_z[i]);
+      const Eigen::Vector2d ut(mask[3 * n] ? 0.0 : r.u[3 * n], r.u[3 * n + 1]);
+      Eigen::Vector2d lam = r.f_t.row(i).transpose() - kt * ut;
+      const double bound = mu_s * r.f_z[i];
+      const bool slips = lam.norm() > bound;
+      if (slips) lam *= bound / lam.norm();
+      else u_stick = std::max(u_stick, kt * ut.norm());
+      change = std::max(change, (lam - r.f_t.row(i).transpose()).norm());
+      r.f_t.row(i) = lam.transpose();
+      r.state[i] = open[i] ? 'o' : (slips ? 's' : 'c');
+    }
+    if (opened) { refactor = true; continue; }
+    if (change <= opt.tol * fz_max && u_stick <= opt.tol * fz_max) break;
+  }
+  if (r.iterations > opt.max_iterations)
+    throw std::runtime_error("relaxation: the friction forces did not settle in " +
+                             std::to_string(opt.max_iterations) + " iterations");
+
+  // Polish: the penalty springs also pull on slipping nodes (by k_t u_t), so the
+  // Uzawa state is not an exact equilibrium there. Re-solve with the sets it found,
+  // exactly: stuck nodes fixed in x, y; slipping nodes loaded by mu_S f_z along
+  // their friction direction (f_z recomputed until it settles). Where that moves a
+  // stuck node past mu_S, or a slipping node against its friction, flip it and
+  // solve again: from the Uzawa sets this active-set loop needs a few rounds.
+  Eigen::MatrixX2d dir = Eigen::MatrixX2d::Zero(nc, 2);
+  for (int i = 0; i < nc; ++i)
+    if (r.state[i] == 's') dir.row(i) = r.f_t.row(i) / r.f_t.row(i).norm();
+  for (int round = 0;; ++round) {
+    std::vector<char> fixed(ndof, 0);
+    for (int d = 0; d < ndof; ++d) fixed[d] = mask[d] != 0;
+    for (int i = 0; i < nc; ++i) {
+      const int n = contact.nodes[i];
+      if (r.state[i] == 'o') continue;
+      fixed[3 * n + 2] = 1;
+      if (r.state[i] == 'c') fixed[3 * n] = fixed[3 * n + 1] = 1;
+    }
+    nfree = 0;
+    for (int d = 0; d < ndof; ++d) map[d] = fixed[d] ? -1 : nfree++;
+    ldlt.compute(restrict(K, map, nfree));
+    if (ldlt.info() != Eigen::Success)
+      throw std::runtime_error("relaxation: the constrained stiffness is singular");
+    ++r.factorizations;
+    for (int pass = 0; pass < 50; ++pass) {
+      Eigen::VectorXd f = fp;
+      for (int i = 0; i < nc; ++i)
+        if (r.state[i] == 's')
+          for (int k = 0; k < 2; ++k) f[3 * contact.nodes[i] + k] += mu_s * r.f_z[i] * dir(i, k);
+      Eigen::VectorXd rhs(nfree);
+      for (int d = 0; d < ndof; ++d)
+        if (map[d] >= 0) rhs[map[d]] = f[d];
+      const Eigen::VectorXd x = ldlt.solve(rhs);
+      for (int d = 0; d < ndof; ++d) r.u[d] = map[d] >= 0 ? x[map[d]] : 0.0;
+      const Eigen::VectorXd Ku = K * r.u;
+      double change = 0, fz_max = 0;
+      for (int i = 0; i < nc; ++i) {
+        const int n = contact.nodes[i];
+        if (r.state[i] == 'o') continue;
+        const double fz = Ku[3 * n + 2] - fp[3 * n + 2];
+        change = std::max(change, std::abs(fz - r.f_z[i]));
+        fz_max = std::max(fz_max, fz);
+        r.f_z[i] = fz;
+        for (int k = 0; k < 2; ++k) r.f_t(i, k) = Ku[3 * n + k] - fp[3 * n + k];
+      }
+      if (change <= opt.tol * fz_max) break;
+    }
+    int flips = 0;
+    for (int i = 0; i < nc; ++i) {
+      const int n = contact.nodes[i];
+      const Eigen::Vector2d ft = r.f_t.row(i).transpose();
+      if (r.state[i] == 'c' && ft.norm() > mu_s * r.f_z[i] * (1 + 1e-12)) {
+        r.state[i] = 's';
+        dir.row(i) = (ft / ft.norm()).transpose();
+        ++flips;
+      } else if (r.state[i] == 's') {
+        const Eigen::Vector2d ut(r.u[3 * n], r.u[3 * n + 1]);
+        if (ut.dot(dir.row(i).transpose()) > 0) {  // moved along its friction force
+          r.state[i] = 'c';
+          ++flips;
+        }
+      }
+    }
+    if (flips == 0) break;
+    if (round == 50)
+      throw std::runtime_error("relaxation: stick/slip sets did not settle after the Uzawa stage");
+  }
+  for (int i = 0; i < nc; ++i) {
+    r.slipping += r.state[i] == 's';
+    r.open += r.state[i] == 'o';
+  }
+  // F_T at U = 0: the y-force the plate exerts, K u - f_p on the plate's y dofs.
+  const Eigen::VectorXd Ku = K * r.u;
+  for (int n : block.plateNodes()) r.plate_force += Ku[3 * n + 1] - fp[3 * n + 1];
+  r.plate_force *= block.reportFactor();
+  return r;
+}
+
+}  // namespace groove

@@ -1,0 +1,118 @@
+#include "groove/solver/simulation.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "groove/solver/explicit_integrator.hpp"
+
+namespace groove {
+
+FieldSnapshot snapshot(const BlockModel& block, const Integrator& in) {
+  FieldSnapshot s;
+  const int n = block.mesh().numNodes();
+  s.t = in.t();
+  s.U = in.observe().U;
+  auto nodal = [&](const Eigen::VectorXd& x) {
+    return RowMatrix(Eigen::Map<const RowMatrix>(x.data(), n, 3));
+  };
+  s.point_data["displacement"] = nodal(in.u());
+  s.point_data["velocity"] = nodal(in.v());
+  s.point_data["acceleration"] = nodal(in.a());
+  RowMatrix slip = RowMatrix::Zero(n, 1), p = RowMatrix::Zero(n, 1), ratio = RowMatrix::Zero(n, 1);
+  const auto& c = block.contact();
+  for (std::size_t i = 0; i < c.nodes.size(); ++i) {
+    const int k = c.nodes[i];
+    slip(k, 0) = std::hypot(in.v()[3 * k], in.v()[3 * k + 1]);
+    const double fz = in.contactNormalForce()[i];
+    p(k, 0) = fz / c.area[i];
+    ratio(k, 0) = fz > 0 ? in.contactFriction().row(i).norm() / fz : 0.0;
+  }
+  s.point_data["slip_velocity"] = slip;
+  s.point_data["p"] = p;
+  s.point_data["sigma_f_over_p"] = ratio;
+  return s;
+}
+
+SimulationResult runStickSlip(const BlockModel& block, Integrator& in,
+                              const SimulationOptions& opt, StickSlipAnalysis& analysis,
+                              RunFile* run, const ProgressFn& progress) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  SimulationResult res;
+  const double dU = opt.sample_dU > 0 ? opt.sample_dU : block.design().L * 1e-5;
+  Sample last = in.observe();
+  analysis.add(last);
+  if (run) run->addSample(last, 0.0);
+  std::size_t next_snapshot = 0;
+  auto snapshotsDue = [&](double U) {
+    while (run && next_snapshot < opt.snapshot_U.size() && U >= opt.snapshot_U[next_snapshot]) {
+      run->addSnapshot(snapshot(block, in));
+      ++next_snapshot;
+    }
+  };
+  snapshotsDue(last.U);
+
+  while (true) {
+    in.step();
+    const Sample s = in.observe();
+    const bool event = analysis.add(s);
+    ++res.steps;
+    // Store when U advanced, when S~ or F_T/F_N moved, and around every bulk slip.
+    if (run && (s.U - last.U >= dU || std::abs(s.S_tilde - last.S_tilde) >= 0.005 ||
+                std::abs(s.FT_FN - last.FT_FN) >= 1e-3 || event)) {
+      run->addSample(s, in.lastDt());
+      last = s;
+    }
+    snapshotsDue(s.U);
+    if (progress) progress(s, analysis, in.steps());
+
+    if (res.steps % 1000 == 0) {
+      // Energy blow-up: kinetic energy far above everything that flowed in.
+      const Energies e = in.energies();
+      const double budget = std::abs(e.initial) + std::abs(e.plate_work) + std::abs(e.pressure_work);
+      if (e.kinetic > 10.0 * budget) {
+        res.diverged = true;
+        res.stop_reason = "diverged: kinetic energy " + std::to_string(e.kinetic) +
+                          " exceeds 10x the energy supplied (" + std::to_string(budget) +
+                          ") at step " + std::to_string(in.steps()) + ", t = " + std::to_string(in.t());
+        break;
+      }
+    }
+    if (!std::isfinite(s.FT_FN) || !std::isfinite(s.v_max) || (res.steps % 1000 == 0 &&
+                                                               !in.diagnose().empty())) {
+      const std::string d = in.diagnose();
+      res.diverged = true;
+      res.stop_reason = "diverged: " + (d.empty() ? std::string("F_T/F_N or v_max is not finite at step ") +
+                                                       std::to_string(in.steps()) + ", t = " +
+                                                       std::to_string(in.t())
+                                                 : d);
+      break;
+    }
+    if (opt.cycles > 0 && analysis.cycles() >= opt.cycles) {
+      res.finished = true;
+      res.stop_reason = "reached " + std::to_string(opt.cycles) + " bulk slips";
+      break;
+    }
+    if (opt.stop_when_periodic && analysis.periodic()) {
+      res.finished = true;
+      res.stop_reason = "periodic stick-slip";
+      break;
+    }
+    if (opt.u_max > 0 && s.U >= opt.u_max) {
+      res.finished = true;
+      res.stop_reason = "reached u-max";
+      break;
+    }
+    if (opt.max_steps > 0 && res.steps >= opt.max_steps) {
+      res.stop_reason = "reached max-steps";
+      break;
+    }
+  }
+  if (run && last.t != in.t()) run->addSample(in.observe(), in.lastDt());
+  res.t = in.t();
+  res.energy_residual = in.energies().relativeResidual();
+  res.wall_s = std::chrono::duration<double>(clock::now() - t0).count();
+  return res;
+}
+
+}  // namespace groove

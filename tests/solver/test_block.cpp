@@ -1,0 +1,183 @@
+// The 3D block: relaxation against exact sums, the stuck-bottom plate stiffness
+// against a matrix-free solve, and the energy balance of the explicit scheme.
+#include <gtest/gtest.h>
+
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseCholesky>
+#include <filesystem>
+
+#include "groove/geometry/generator.hpp"
+#include "groove/solver/explicit_integrator.hpp"
+#include "groove/solver/relaxation.hpp"
+#include "groove/solver/simulation.hpp"
+
+using namespace groove;
+
+namespace {
+BlockModel makeBlock(double L, double phi, double depth, int nx, double dx, bool half = false,
+                     Loading ld = {}) {
+  GrooveDesign g;
+  g.L = L;
+  g.phi = phi;
+  g.depth = depth;
+  g.nx = nx;
+  MeshOptions mo;
+  mo.dx = dx;
+  mo.half = half;
+  return BlockModel(generateMesh(g, mo), g, Material{}, Friction{}, ld);
+}
+}  // namespace
+
+TEST(Relaxation, ContactForcesCarryThePressureWithinCoulomb) {
+  for (bool half : {false, true}) {
+    const BlockModel b = makeBlock(2.0, 0.5, 0.5, 2, 0.125, half);
+    const RelaxationResult r = relax(b);
+    const double FN = b.normalForce() / b.reportFactor();  // of the model
+    EXPECT_NEAR(r.f_z.sum(), FN, 1e-8 * FN);
+    // mean p over the contact is P_ext / (1 - phi)
+    EXPECT_NEAR(r.f_z.sum() / b.contact().total_area, 0.003 / 0.5, 1e-8 * 0.006);
+    EXPECT_NEAR(b.contact().total_area * b.reportFactor(), 2.0 * 1.0 * 0.5, 1e-12);
+    for (int i = 0; i < r.f_z.size(); ++i) {
+      EXPECT_GE(r.f_z[i], 0.0);
+      EXPECT_LE(r.f_t.row(i).norm(), 0.38 * r.f_z[i] * (1 + 1e-9));
+      if (r.state[i] == 'c') {  // stuck nodes did not move
+        const int n = b.contact().nodes[i];
+        EXPECT_LT(std::hypot(r.u[3 * n], r.u[3 * n + 1]), 1e-9 * 0.003);
+      }
+    }
+    EXPECT_GT(r.slipping, 0);  // the edges slip
+    // the tangential forces balance the plate: sum f_t,y + F_T = 0
+    EXPECT_NEAR(r.f_t.col(1).sum() * b.reportFactor() + r.plate_force, 0.0, 1e-9 * FN);
+  }
+}
+
+// Pull the plate by U with the whole contact face stuck: F_T = k U. The direct
+// solve uses the assembled K; the check solves the same problem by conjugate
+// gradients on the matrix-free element loop (KelvinVoigt::internalForce).
+TEST(PlateStiffness, DirectSolveEqualsMatrixFreePath) {
+  const BlockModel b = makeBlock(2.0, 0.5, 0.5, 2, 0.125);
+  const int ndof = b.numDofs();
+  std::vector<char> fixed(ndof, 0);
+  for (int n : b.contact().nodes) fixed[3 * n] = fixed[3 * n + 1] = fixed[3 * n + 2] = 1;
+  for (int n : b.plateNodes()) fixed[3 * n + 1] = 1;
+  const double U = 1e-4;
+  Eigen::VectorXd ub = Eigen::VectorXd::Zero(ndof);
+  for (int n : b.plateNodes()) ub[3 * n + 1] = U;
+  std::vector<int> map(ndof);
+  int nf = 0;
+  for (int d = 0; d < ndof; ++d) map[d] = fixed[d] ? -1 : nf++;
+
+  // (a) assembled K, sparse Cholesky
+  const fem::SparseMatrix K = b.bulk().stiffness();
+  std::vector<Eigen::Triplet<double>> t;
+  for (int c = 0; c < K.outerSize(); ++c)
+    for (fem::SparseMatrix::InnerIterator it(K, c); it; ++it)
+      if (map[it.row()] >= 0 && map[c] >= 0) t.emplace_back(map[it.row()], map[c], it.value());
+  fem::SparseMatrix Kff(nf, nf);
+  Kff.setFromTriplets(t.begin(), t.end());
+  const Eigen::VectorXd Kub = K * ub;
+  Eigen::VectorXd rhs(nf);
+  for (int d = 0; d < ndof; ++d)
+    if (map[d] >= 0) rhs[map[d]] = -Kub[d];
+  Eigen::SimplicialLDLT<fem::SparseMatrix> ldlt(Kff);
+  const Eigen::VectorXd xa = ldlt.solve(rhs);
+  Eigen::VectorXd ua = ub;
+  for (int d = 0; d < ndof; ++d)
+    if (map[d] >= 0) ua[d] = xa[map[d]];
+  const Eigen::VectorXd fa = K * ua;
+  double Fa = 0;
+  for (int n : b.plateNodes()) Fa += fa[3 * n + 1];
+
+  // (b) matrix-free CG on the free dofs
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(ndof);
+  auto apply = [&](const Eigen::VectorXd& x) {  // K_ff x through the element loop
+    Eigen::VectorXd full = Eigen::VectorXd::Zero(ndof), f;
+    for (int d = 0; d < ndof; ++d)
+      if (map[d] >= 0) full[d] = x[map[d]];
+    b.bulk().internalForce(full, zero, f);
+    Eigen::VectorXd y(nf);
+    for (int d = 0; d < ndof; ++d)
+      if (map[d] >= 0) y[map[d]] = f[d];
+    return y;
+  };
+  Eigen::VectorXd fb0;
+  b.bulk().internalForce(ub, zero, fb0);
+  Eigen::VectorXd r(nf);
+  for (int d = 0; d < ndof; ++d)
+    if (map[d] >= 0) r[map[d]] = -fb0[d];
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(nf), p = r;
+  double rr = r.squaredNorm();
+  const double rr0 = rr;
+  for (int it = 0; it < 20000 && rr > 1e-30 * rr0; ++it) {
+    const Eigen::VectorXd Ap = apply(p);
+    const double alpha = rr / p.dot(Ap);
+    x += alpha * p;
+    r -= alpha * Ap;
+    const double rr_new = r.squaredNorm();
+    p = r + (rr_new / rr) * p;
+    rr = rr_new;
+  }
+  Eigen::VectorXd ubb = ub;
+  for (int d = 0; d < ndof; ++d)
+    if (map[d] >= 0) ubb[d] = x[map[d]];
+  Eigen::VectorXd fb;
+  b.bulk().internalForce(ubb, zero, fb);
+  double Fb = 0;
+  for (int n : b.plateNodes()) Fb += fb[3 * n + 1];
+  EXPECT_GT(Fa, 0.0);
+  EXPECT_NEAR(Fa / U, Fb / U, 1e-8 * Fa / U);
+}
+
+// A short block (L = 1, S_c capped at 1) goes through a whole stick-slip cycle in
+// a few seconds of explicit steps; the energy flows must close.
+TEST(ExplicitIntegrator, EnergyBalanceClosesOverAStickSlipCycle) {
+  const BlockModel b = makeBlock(1.0, 0.0, 0.0, 1, 0.25);
+  const RelaxationResult r = relax(b);
+  ExplicitIntegrator in(b, r, ExplicitOptions{});
+  StickSlipOptions so;
+  so.v_rapid = 5 * b.loading().V;
+  StickSlipAnalysis a(so);
+  SimulationOptions opt;
+  opt.cycles = 1;
+  opt.u_max = 0.02;
+  const SimulationResult res = runStickSlip(b, in, opt, a, nullptr);
+  ASSERT_EQ(a.cycles(), 1) << res.stop_reason;
+  const Energies e = in.energies();
+  EXPECT_GT(e.plate_work, 0.0);
+  EXPECT_GT(e.friction, 0.0);
+  EXPECT_GT(e.viscous, 0.0);
+  EXPECT_LT(e.relativeResidual(), 0.01) << "residual " << e.residual() << " of plate work "
+                                        << e.plate_work;
+  const double mu = a.events()[0].mu_peak;
+  EXPECT_GT(mu, 0.1);
+  EXPECT_LT(mu, 0.38);
+}
+
+TEST(ExplicitIntegrator, StableStepIsReportedAndTooLargeAStepDiverges) {
+  const BlockModel b = makeBlock(1.0, 0.0, 0.0, 1, 0.25);
+  const RelaxationResult r = relax(b);
+  ExplicitOptions o;
+  o.dt = 0;
+  ExplicitIntegrator ok(b, r, o);
+  EXPECT_GT(ok.stable().bulk, 0.0);
+  EXPECT_GT(ok.stable().friction, 0.0);
+  EXPECT_NEAR(ok.dt(), 0.9 * std::min(ok.stable().bulk, ok.stable().friction), 1e-15);
+  o.dt = 20 * ok.dt();
+  ExplicitIntegrator bad(b, r, o);
+  StickSlipOptions so;
+  so.v_rapid = 1e-4;
+  StickSlipAnalysis a(so);
+  SimulationOptions opt;
+  opt.max_steps = 200000;
+  RunFile run;
+  run.parameters["code"] = std::string("groove");
+  const SimulationResult res = runStickSlip(b, bad, opt, a, &run);
+  EXPECT_TRUE(res.diverged);
+  EXPECT_NE(res.stop_reason.find("diverged"), std::string::npos);
+  EXPECT_LT(res.steps, 200000);
+  // what was computed up to the divergence is still a valid run file
+  const std::string path = (std::filesystem::temp_directory_path() / "groove_diverged.h5").string();
+  run.write(path);
+  EXPECT_NO_THROW(checkRunFile(path, "run"));
+  std::filesystem::remove(path);
+}
