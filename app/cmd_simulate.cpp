@@ -65,6 +65,8 @@ class SimulateCommand : public Command {
     r.add("output", "out", &out_, "HDF5 run file (an .xdmf for ParaView is written beside it)");
     r.add("output", "snapshot-u", &snapshots_,
           "field snapshots at these plate displacements U [length], comma separated");
+    r.add("output", "snapshot-every", &sim_.snapshot_every,
+          "and a field snapshot every this much U (0: none)", "length");
     r.addFlag("output", "json", &json_, "print one JSON summary object on stdout");
   }
 
@@ -86,6 +88,7 @@ class SimulateCommand : public Command {
     require("safety", explicit_.safety, Range{0.0, 1.0, true, false});
     require("dt", explicit_.dt, nonNegative());
     sim_.snapshot_U = parseList("snapshot-u", snapshots_);
+    require("snapshot-every", sim_.snapshot_every, nonNegative());
     sim_.max_steps = max_steps_;
     sim_.stop_when_periodic = !no_periodic_stop_;
     sim_.analysis.v_rapid = 5.0 * loading_.V;
@@ -177,7 +180,16 @@ class SimulateCommand : public Command {
                          {"steps", (long long)res.steps},
                          {"wall_s", res.wall_s},
                          {"stop_reason", res.stop_reason},
-                         {"energy_residual", e.relativeResidual()}};
+                         {"energy_residual", e.relativeResidual()},
+                         {"energy_kinetic", e.kinetic},
+                         {"energy_elastic", e.elastic},
+                         {"energy_viscous", e.viscous},
+                         {"energy_friction", e.friction},
+                         {"work_plate", e.plate_work},
+                         {"work_pressure", e.pressure_work},
+                         {"work_contact", e.contact_work},
+                         {"dt", in.dt()},
+                         {"relaxation_FT_FN", relaxed.plate_force / block.normalForce()}};
       RowMatrix nodes = block.mesh().nodes;
       IndexMatrix cells = block.mesh().tets.cast<long long>();
       runfile.setMesh(nodes, cells, "Tetrahedron");

@@ -44,11 +44,18 @@ SimulationResult runStickSlip(const BlockModel& block, Integrator& in,
   analysis.add(last);
   if (run) run->addSample(last, 0.0);
   std::size_t next_snapshot = 0;
+  double next_periodic = opt.snapshot_every > 0 ? 0.0 : INFINITY;
   auto snapshotsDue = [&](double U) {
-    while (run && next_snapshot < opt.snapshot_U.size() && U >= opt.snapshot_U[next_snapshot]) {
-      run->addSnapshot(snapshot(block, in));
+    bool due = false;
+    while (next_snapshot < opt.snapshot_U.size() && U >= opt.snapshot_U[next_snapshot]) {
+      due = true;
       ++next_snapshot;
     }
+    while (U >= next_periodic) {
+      due = true;
+      next_periodic += opt.snapshot_every;
+    }
+    if (run && due) run->addSnapshot(snapshot(block, in));
   };
   snapshotsDue(last.U);
 

@@ -208,3 +208,43 @@ INSTANTIATE_TEST_SUITE_P(
                       Bad{"mesh --dx 0.05 --out /nonexistent-dir/m.msh", "out"},
                       Bad{"mesh --dx 0.05", "--out"}),
     [](const auto& info) { return "case" + std::to_string(info.index); });
+
+// groove simulate: a short explicit run writes a valid run file and an XDMF with
+// tetrahedra and snapshots; bad input is refused before any work; a diverging
+// run says which quantity diverged and still leaves a valid run file.
+TEST_F(Cli, SimulateShortRunWritesRunFileAndXdmf) {
+  const Result r = run("simulate --phi 0 --L 1 --dx 0.25 --max-steps 300 --snapshot-u 0,1e-9 "
+                       "--out run.h5 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["steps"].get<long>(), 300);
+  EXPECT_EQ(j["stop_reason"].get<std::string>(), "reached max-steps");
+  EXPECT_NEAR(j["relaxation"]["FT_FN"].get<double>(), 0.06, 0.05);
+  const std::string path = (dir_ / "run.h5").string();
+  EXPECT_NO_THROW(groove::checkRunFile(path, "run"));
+  EXPECT_EQ(std::get<std::string>(groove::readAttribute(path, "/parameters", "model")), "fem-3d");
+  EXPECT_EQ(groove::readDataset(path, "/fields/1/p").size(), std::size_t(j["nodes"].get<int>()));
+  const std::string xdmf = slurp((dir_ / "run.xdmf").string());
+  EXPECT_NE(xdmf.find("Tetrahedron"), std::string::npos);
+  EXPECT_NE(xdmf.find("sigma_f_over_p"), std::string::npos);
+}
+
+TEST_F(Cli, SimulateDivergenceIsDiagnosedAndTheRunFileStaysValid) {
+  const Result r = run("simulate --phi 0 --L 1 --dx 0.25 --dt 0.05 --max-steps 100000 --out d.h5");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("diverged"), std::string::npos) << r.err;
+  EXPECT_NO_THROW(groove::checkRunFile((dir_ / "d.h5").string(), "run"));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Simulate, BadMesh,
+    ::testing::Values(Bad{"simulate --dx -1 --out r.h5", "dx"},
+                      Bad{"simulate --phi 0.5 --dx 0.2 --out r.h5", "groove-width"},
+                      Bad{"simulate --integrator implicit --out r.h5", "integrator"},
+                      Bad{"simulate --safety 2 --out r.h5", "safety"},
+                      Bad{"simulate --snapshot-u 0.1,abc --out r.h5", "snapshot-u"},
+                      Bad{"simulate --no-periodic-stop --out r.h5", "cycles"},
+                      Bad{"simulate --nu 0.6 --out r.h5", "nu"},
+                      Bad{"simulate --mu-k 0.4 --out r.h5", "mu-s"},
+                      Bad{"simulate --out /nonexistent-dir/r.h5", "out"}),
+    [](const auto& info) { return "case" + std::to_string(info.index); });

@@ -22,6 +22,7 @@ struct SimulationOptions {
   long max_steps = 0;             ///< 0: no bound
   double sample_dU = 0;           ///< store a sample at least every sample_dU of U (0: L 1e-5)
   std::vector<double> snapshot_U;  ///< field snapshots at these plate displacements
+  double snapshot_every = 0;       ///< and every this much U (0: none)
   double energy_check_tol = 0.01;  ///< reported, and a run whose balance breaks 100x stops
   StickSlipOptions analysis{};     ///< v_rapid 0 means 5 V
 };
