@@ -11,6 +11,7 @@
 #include "groove/geometry/generator.hpp"
 #include "groove/geometry/parameter.hpp"
 #include "groove/solver/explicit_integrator.hpp"
+#include "groove/solver/implicit_integrator.hpp"
 #include "groove/solver/relaxation.hpp"
 #include "groove/solver/simulation.hpp"
 
@@ -50,8 +51,12 @@ class SimulateCommand : public Command {
           "-");
     r.add("mesh", "dx-max", &mesh_.dx_max, "largest graded cell (0: no cap)", "length");
     r.addFlag("mesh", "half", &mesh_.half, "solve the half model x in [0, W/2] (symmetric designs)");
-    r.add("integrator", "integrator", &integrator_, "time integrator: explicit (the reference)");
-    r.add("integrator", "dt", &explicit_.dt, "fixed time step (0: the stable step)", "time");
+    r.add("integrator", "integrator", &integrator_,
+          "time integrator: implicit (TR-BDF2, adaptive) or explicit (the reference)");
+    r.add("integrator", "tol", &implicit_.tol, "implicit: relative local-error tolerance", "-");
+    r.add("integrator", "dt-initial", &implicit_.dt_initial, "implicit: first step", "time");
+    r.add("integrator", "dt-max", &implicit_.dt_max, "implicit: largest step (0: L 1e-4 / V)", "time");
+    r.add("integrator", "dt", &explicit_.dt, "explicit: fixed time step (0: the stable step)", "time");
     r.add("integrator", "safety", &explicit_.safety, "fraction of the stable step, 0 < safety <= 1",
           "-");
     r.add("integrator", "t-ramp", &explicit_.t_ramp,
@@ -78,8 +83,9 @@ class SimulateCommand : public Command {
     friction_.validate();
     loading_.validate();
     validate(g, mesh_);
-    require("integrator", integrator_ == "explicit",
-            "must be 'explicit' (the implicit adaptive integrator is not built yet)");
+    require("integrator", integrator_ == "explicit" || integrator_ == "implicit",
+            "must be 'implicit' or 'explicit'");
+    implicit_.validate();
     require("max-steps", max_steps_ >= 0, "must be >= 0");
     require("cycles", sim_.cycles >= 0, "must be >= 0");
     require("u-max", sim_.u_max, nonNegative());
@@ -111,13 +117,26 @@ class SimulateCommand : public Command {
                   block.contact().nodes.size(), relaxed.open,
                   relaxed.plate_force / block.normalForce());
     say(buf);
-    ExplicitIntegrator in(block, relaxed, explicit_);
-    const auto& st = in.stable();
-    std::snprintf(buf, sizeof buf,
-                  "explicit dt = %.4g (stable: bulk %.4g [omega_max %.4g, damping %.4g], "
-                  "friction %.4g; safety %.2f)", in.dt(), st.bulk, st.omega_max, st.damping,
-                  st.friction, explicit_.safety);
+    std::unique_ptr<Integrator> integrator;
+    StableStep st;
+    double dt_report = 0;
+    if (integrator_ == "explicit") {
+      auto ex = std::make_unique<ExplicitIntegrator>(block, relaxed, explicit_);
+      st = ex->stable();
+      dt_report = ex->dt();
+      std::snprintf(buf, sizeof buf,
+                    "explicit dt = %.4g (stable: bulk %.4g [omega_max %.4g, damping %.4g], "
+                    "friction %.4g; safety %.2f)", ex->dt(), st.bulk, st.omega_max, st.damping,
+                    st.friction, explicit_.safety);
+      integrator = std::move(ex);
+    } else {
+      auto im = std::make_unique<ImplicitIntegrator>(block, relaxed, implicit_);
+      std::snprintf(buf, sizeof buf, "implicit TR-BDF2, tol %.2g, first dt %.3g", implicit_.tol,
+                    implicit_.dt_initial);
+      integrator = std::move(im);
+    }
     say(buf);
+    Integrator& in = *integrator;
 
     // 3. The push.
     RunFile runfile;
@@ -148,8 +167,17 @@ class SimulateCommand : public Command {
     j["diverged"] = res.diverged;
     j["steps"] = res.steps;
     j["wall_s"] = res.wall_s;
-    j["dt"] = in.dt();
-    j["stable_dt"] = {{"bulk", st.bulk}, {"friction", st.friction}};
+    j["integrator"] = integrator_;
+    if (integrator_ == "explicit") {
+      j["dt"] = dt_report;
+      j["stable_dt"] = {{"bulk", st.bulk}, {"friction", st.friction}};
+    } else {
+      const auto& is = static_cast<ImplicitIntegrator&>(in).stats();
+      j["implicit"] = {{"accepted", is.accepted}, {"rejected", is.rejected},
+                       {"newton_iterations", is.newton_iterations},
+                       {"factorizations", is.factorizations}, {"lu", is.lu},
+                       {"contact_switches", is.contact_switches}};
+    }
     j["nodes"] = block.mesh().numNodes();
     j["tetrahedra"] = block.mesh().numTets();
     j["half"] = mesh_.half;
@@ -171,7 +199,7 @@ class SimulateCommand : public Command {
     if (!out_.empty()) {
       runfile.parameters = parameterAttributes(*reg_);
       runfile.parameters["model"] = std::string("fem-3d");
-      runfile.parameters["dt_used"] = in.dt();
+      runfile.parameters["dt_used"] = dt_report;
       runfile.events = analysis.events();
       runfile.summary = {{"mu_M", analysis.muM().value_or(NAN)},
                          {"S_c", analysis.Sc().value_or(NAN)},
@@ -188,7 +216,7 @@ class SimulateCommand : public Command {
                          {"work_plate", e.plate_work},
                          {"work_pressure", e.pressure_work},
                          {"work_contact", e.contact_work},
-                         {"dt", in.dt()},
+                         {"dt", dt_report},
                          {"relaxation_FT_FN", relaxed.plate_force / block.normalForce()}};
       RowMatrix nodes = block.mesh().nodes;
       IndexMatrix cells = block.mesh().tets.cast<long long>();
@@ -220,6 +248,7 @@ class SimulateCommand : public Command {
   DesignInput design_;
   MeshOptions mesh_{1.0 / 12.0};
   ExplicitOptions explicit_;
+  ImplicitOptions implicit_;
   SimulationOptions sim_;
   std::string integrator_ = "explicit", out_, snapshots_;
   int max_steps_ = 0;

@@ -1,5 +1,7 @@
 #include "groove/solver/relaxation.hpp"
 
+#include "sparse_util.hpp"
+
 #include <Eigen/SparseCholesky>
 #include <cmath>
 #include <stdexcept>
@@ -7,18 +9,8 @@
 namespace groove {
 
 namespace {
-// K restricted to the free dofs (map[dof] >= 0).
 fem::SparseMatrix restrict(const fem::SparseMatrix& K, const std::vector<int>& map, int nfree) {
-  std::vector<Eigen::Triplet<double>> t;
-  t.reserve(K.nonZeros());
-  for (int c = 0; c < K.outerSize(); ++c) {
-    if (map[c] < 0) continue;
-    for (fem::SparseMatrix::InnerIterator it(K, c); it; ++it)
-      if (map[it.row()] >= 0) t.emplace_back(map[it.row()], map[c], it.value());
-  }
-  fem::SparseMatrix A(nfree, nfree);
-  A.setFromTriplets(t.begin(), t.end());
-  return A;
+  return detail::submatrix(K, map, nfree, map, nfree);
 }
 }  // namespace
 

@@ -85,11 +85,11 @@ SimulationResult runStickSlip(const BlockModel& block, Integrator& in,
         break;
       }
     }
-    if (!std::isfinite(s.FT_FN) || !std::isfinite(s.v_max) || (res.steps % 1000 == 0 &&
+    if (in.failed() || !std::isfinite(s.FT_FN) || !std::isfinite(s.v_max) || (res.steps % 1000 == 0 &&
                                                                !in.diagnose().empty())) {
       const std::string d = in.diagnose();
       res.diverged = true;
-      res.stop_reason = "diverged: " + (d.empty() ? std::string("F_T/F_N or v_max is not finite at step ") +
+      res.stop_reason = (in.failed() ? "failed: " : "diverged: ") + (d.empty() ? std::string("F_T/F_N or v_max is not finite at step ") +
                                                        std::to_string(in.steps()) + ", t = " +
                                                        std::to_string(in.t())
                                                  : d);

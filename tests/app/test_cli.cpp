@@ -240,7 +240,7 @@ INSTANTIATE_TEST_SUITE_P(
     Simulate, BadMesh,
     ::testing::Values(Bad{"simulate --dx -1 --out r.h5", "dx"},
                       Bad{"simulate --phi 0.5 --dx 0.2 --out r.h5", "groove-width"},
-                      Bad{"simulate --integrator implicit --out r.h5", "integrator"},
+                      Bad{"simulate --integrator bogus --out r.h5", "integrator"},
                       Bad{"simulate --safety 2 --out r.h5", "safety"},
                       Bad{"simulate --snapshot-u 0.1,abc --out r.h5", "snapshot-u"},
                       Bad{"simulate --no-periodic-stop --out r.h5", "cycles"},

@@ -8,6 +8,7 @@
 
 #include "groove/geometry/generator.hpp"
 #include "groove/solver/explicit_integrator.hpp"
+#include "groove/solver/implicit_integrator.hpp"
 #include "groove/solver/relaxation.hpp"
 #include "groove/solver/simulation.hpp"
 
@@ -180,4 +181,28 @@ TEST(ExplicitIntegrator, StableStepIsReportedAndTooLargeAStepDiverges) {
   run.write(path);
   EXPECT_NO_THROW(checkRunFile(path, "run"));
   std::filesystem::remove(path);
+}
+
+// The implicit TR-BDF2 integrator and the explicit reference on the same short
+// block (L = 1, dx = H/4): the first bulk slip's mu_peak within 0.5%, and the
+// implicit energy balance closes too.
+TEST(ImplicitIntegrator, AgreesWithTheExplicitReferenceOnACoarseCycle) {
+  const BlockModel b = makeBlock(1.0, 0.0, 0.0, 1, 0.25);
+  const RelaxationResult r = relax(b);
+  StickSlipOptions so;
+  so.v_rapid = 5 * b.loading().V;
+  SimulationOptions opt;
+  opt.cycles = 1;
+  opt.u_max = 0.02;
+  ExplicitIntegrator ex(b, r, ExplicitOptions{});
+  StickSlipAnalysis ae(so);
+  runStickSlip(b, ex, opt, ae, nullptr);
+  ImplicitIntegrator im(b, r, ImplicitOptions{});
+  StickSlipAnalysis ai(so);
+  const SimulationResult res = runStickSlip(b, im, opt, ai, nullptr);
+  ASSERT_EQ(ae.cycles(), 1);
+  ASSERT_EQ(ai.cycles(), 1) << res.stop_reason;
+  EXPECT_NEAR(ai.events()[0].mu_peak, ae.events()[0].mu_peak, 0.005 * ae.events()[0].mu_peak);
+  EXPECT_NEAR(ai.events()[0].U, ae.events()[0].U, 0.01 * ae.events()[0].U);
+  EXPECT_LT(im.energies().relativeResidual(), 0.01);
 }

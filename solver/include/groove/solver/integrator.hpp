@@ -20,6 +20,7 @@ class Integrator {
   virtual Sample observe() const = 0;      ///< observables after the last step
   virtual Energies energies() const = 0;
   virtual std::string diagnose() const = 0;  ///< empty while the state is finite
+  virtual bool failed() const { return false; }  ///< cheap: the integrator gave up
   virtual const Eigen::VectorXd& u() const = 0;
   virtual const Eigen::VectorXd& v() const = 0;
   virtual const Eigen::VectorXd& a() const = 0;

@@ -1,0 +1,104 @@
+#pragma once
+// ImplicitIntegrator: TR-BDF2 (solver/time_control.hpp) for the block with the
+// viscosity, the friction and the contact implicit, adaptive dt from the
+// embedded error estimate and a PI controller with step rejection.
+//
+// Every stage solves M (v - v_base) = d R(q_base + d v, v), R = f_p - K q - C v
+// + f_contact, for the stage velocity v. The plate, symmetry and closed-contact
+// normal dofs are known velocities; the iteration matrix A = M + d C + d^2 K is
+// constant for a given d, so it is factorized once per step size (step sizes are
+// quantized to a ladder 2^(k/4) and the factorizations cached) and condensed
+// onto the tangential contact dofs: S = A_cc - A_cb A_bb^-1 A_bc (dense, small).
+// The friction is solved there by a semismooth Newton with a line search; its
+// law is piecewise linear, so once every node's branch is right one step is
+// exact, and the dense LU is reused across steps while the branches and d stay.
+// The normal contact force that scales the friction is lagged one step (the
+// paper: p hardly changes in time). A node whose normal force turns negative
+// opens (its u_z joins the free dofs) and closes again when it comes back to
+// z = 0; each switch rebuilds the factorizations (rare: corner nodes).
+#include <Eigen/Core>
+#include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
+#include <map>
+#include <memory>
+
+#include "groove/solver/block.hpp"
+#include "groove/solver/explicit_integrator.hpp"
+#include "groove/solver/integrator.hpp"
+#include "groove/solver/plate_drive.hpp"
+#include "groove/solver/relaxation.hpp"
+#include "groove/solver/time_control.hpp"
+
+namespace groove {
+
+struct ImplicitOptions {
+  double tol = 1e-4;      ///< relative local-error tolerance
+  double dt_initial = 1e-3;
+  double dt_min = 1e-10;  ///< below this the run fails with a diagnosis
+  double dt_max = 0;      ///< 0: L 1e-4 / V
+  double t_ramp = -1;     ///< plate acceleration time; < 0: eta_t / E1
+  int cache = 8;          ///< factorizations kept (one per step size)
+  void validate() const;
+};
+
+struct ImplicitStats {
+  long accepted = 0, rejected = 0, newton_iterations = 0, factorizations = 0, lu = 0;
+  long contact_switches = 0;
+};
+
+class ImplicitIntegrator : public Integrator {
+ public:
+  ImplicitIntegrator(const BlockModel& block, const RelaxationResult& relaxed, ImplicitOptions opt);
+  ~ImplicitIntegrator() override;
+
+  void step() override;  ///< one accepted step (rejected tries inside)
+  double t() const override { return t_; }
+  long steps() const override { return stats_.accepted; }
+  double lastDt() const override { return h_last_; }
+  Sample observe() const override;
+  Energies energies() const override;
+  std::string diagnose() const override { return diagnosis_; }
+  bool failed() const override { return !diagnosis_.empty(); }
+  const Eigen::VectorXd& u() const override { return q_; }
+  const Eigen::VectorXd& v() const override { return v_; }
+  const Eigen::VectorXd& a() const override { return a_; }
+  const Eigen::VectorXd& contactNormalForce() const override { return fz_; }
+  const Eigen::MatrixX2d& contactFriction() const override { return ft_; }
+  const ImplicitStats& stats() const { return stats_; }
+
+ private:
+  struct Factor;   // A_bb factorization and the condensed S for one d
+  struct Stage {
+    Eigen::VectorXd q, v, a, f_sub;  // f_sub: substrate/plate reaction forces on known dofs
+  };
+  Factor& factor(double d);
+  bool solveStage(double d, const Eigen::VectorXd& qbase, const Eigen::VectorXd& vbase, double ts,
+                  Stage& out);
+  double errorNorm(double h, double d, const Stage& s0, const Stage& sg, const Stage& s1);
+  double quantize(double h) const;
+  void classify();  // dof classes from the open/closed contact nodes
+
+  const BlockModel& block_;
+  ImplicitOptions opt_;
+  PlateDrive drive_;
+  fem::SparseMatrix K_, C_;
+  Eigen::VectorXd M_;
+  // dof classes: known (plate y, symmetry x, contact z) and free (bulk b, contact tangential c)
+  std::vector<int> known_, bulk_, tang_;   // dof lists
+  std::vector<int> where_;                 // dof -> index in bulk_ (>= 0) or -1 - index in tang_
+  std::vector<int> tang_node_;             // tangential dof -> contact node index
+  std::vector<char> open_;                 // per contact node
+  std::map<int, std::unique_ptr<Factor>> cache_;  // by quantized step index
+  long use_clock_ = 0;
+  StepController ctl_;
+  double t_ = 0, h_ = 0, h_last_ = 0, h_ref_ = 0;
+  Eigen::VectorXd q_, v_, a_, fz_, fz_lag_;
+  Eigen::MatrixX2d ft_;
+  double FT_ = 0;
+  Energies e_;
+  ImplicitStats stats_;
+  std::string diagnosis_;
+  Eigen::VectorXd newton_lu_fz_;  // f_z the cached LU was built with
+};
+
+}  // namespace groove

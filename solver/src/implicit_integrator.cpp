@@ -1,0 +1,405 @@
+#include "groove/solver/implicit_integrator.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "groove/geometry/parameter.hpp"
+#include "sparse_util.hpp"
+
+namespace groove {
+
+void ImplicitOptions::validate() const {
+  require("tol", tol, openInterval(0.0, 1.0));
+  require("dt-initial", dt_initial, positive());
+  require("dt-min", dt_min, positive());
+  require("dt-max", dt_max, nonNegative());
+  require("cache", cache >= 1, "must be >= 1");
+}
+
+struct ImplicitIntegrator::Factor {
+  double d = 0;
+  fem::SparseMatrix A, Abc;  // full iteration matrix; bulk-tangential coupling
+  Eigen::SimplicialLDLT<fem::SparseMatrix> Abb;
+  Eigen::MatrixXd S;  // condensed onto the tangential contact dofs
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;  // of S - d J at the last Newton iterate
+  std::vector<char> lu_branches;            // branch pattern the LU was built with
+  bool lu_valid = false;
+  long used = 0;
+};
+
+namespace {
+// Friction force on a node F = -phi(s) v/s, phi = mu(s) f_z, and dF/dv.
+void friction(const FrictionLaw& law, double fz, const Eigen::Vector2d& v, Eigen::Vector2d& F,
+              Eigen::Matrix2d& J) {
+  const double s = v.norm();
+  const auto& f = law.parameters();
+  if (fz <= 0) {
+    F.setZero();
+    J.setZero();
+    return;
+  }
+  if (law.branch(s) == FrictionLaw::Branch::Static) {
+    // Linear, -mu(v_e+) fz / v_e v: the slope meets the weakening branch at v_e, so
+    // the stage equations always have a root (the paper's law jumps down by
+    // (mu_S - mu_K) v_e / v_c = 4e-4 there, and a node whose balance falls in that
+    // gap has none: Newton then fails at every step size).
+    const double c = (f.mu_s - (f.mu_s - f.mu_k) * f.ve / f.vc) * fz / f.ve;
+    F = -c * v;
+    J = -c * Eigen::Matrix2d::Identity();
+    return;
+  }
+  const Eigen::Vector2d e = v / s;
+  const double phi = law.mu(s) * fz, dphi = law.dmu(s) * fz;
+  F = -phi * e;
+  J = -(dphi * e * e.transpose() + (phi / s) * (Eigen::Matrix2d::Identity() - e * e.transpose()));
+}
+}  // namespace
+
+ImplicitIntegrator::ImplicitIntegrator(const BlockModel& block, const RelaxationResult& relaxed,
+                                       ImplicitOptions opt)
+    : block_(block), opt_(opt) {
+  opt_.validate();
+  const auto& mat = block.bulk().material();
+  drive_ = PlateDrive{block.loading().V, opt_.t_ramp < 0 ? mat.etaT() / mat.E1() : opt_.t_ramp};
+  if (opt_.dt_max <= 0) opt_.dt_max = block.design().L * 1e-4 / block.loading().V;
+  K_ = block.bulk().stiffness();
+  C_ = block.bulk().viscosity();
+  M_ = block.mass();
+  open_.assign(block.contact().nodes.size(), 0);
+  for (std::size_t i = 0; i < open_.size(); ++i) open_[i] = relaxed.state[i] == 'o';
+  classify();
+  const int ndof = block.numDofs();
+  q_ = relaxed.u;
+  v_ = Eigen::VectorXd::Zero(ndof);
+  a_ = v_;
+  fz_ = relaxed.f_z;
+  fz_lag_ = fz_;
+  ft_ = relaxed.f_t;
+  h_ = h_ref_ = opt_.dt_initial;
+  FT_ = relaxed.plate_force / block.reportFactor();
+  e_.elastic = block.bulk().elasticEnergy(q_) * block.reportFactor();
+  e_.initial = e_.elastic;
+}
+
+ImplicitIntegrator::~ImplicitIntegrator() = default;
+
+void ImplicitIntegrator::classify() {
+  const int ndof = block_.numDofs();
+  const auto& mask = block_.constraintMask();
+  std::vector<char> kind(ndof, 'b');  // b bulk, c tangential contact, k known
+  for (int d = 0; d < ndof; ++d)
+    if (mask[d]) kind[d] = 'k';
+  const auto& c = block_.contact();
+  std::vector<int> node_of_dof(ndof, -1);
+  for (std::size_t i = 0; i < c.nodes.size(); ++i) {
+    const int n = c.nodes[i];
+    if (!open_[i]) kind[3 * n + 2] = 'k';
+    for (int k = 0; k < 2; ++k) {
+      if (kind[3 * n + k] != 'k') kind[3 * n + k] = 'c';
+      node_of_dof[3 * n + k] = int(i);
+    }
+  }
+  known_.clear();
+  bulk_.clear();
+  tang_.clear();
+  tang_node_.clear();
+  where_.assign(ndof, 0);
+  for (int d = 0; d < ndof; ++d) {
+    if (kind[d] == 'k') known_.push_back(d);
+    else if (kind[d] == 'b') { where_[d] = int(bulk_.size()); bulk_.push_back(d); }
+    else { where_[d] = -1 - int(tang_.size()); tang_.push_back(d); tang_node_.push_back(node_of_dof[d]); }
+  }
+  cache_.clear();
+}
+
+double ImplicitIntegrator::quantize(double h) const {
+  // Step sizes on the ladder h_ref 2^(k/4), so that factorizations can be reused.
+  const double k = std::floor(4.0 * std::log2(h / h_ref_) + 1e-9);
+  return h_ref_ * std::exp2(k / 4.0);
+}
+
+ImplicitIntegrator::Factor& ImplicitIntegrator::factor(double d) {
+  const int key = static_cast<int>(std::lround(4.0 * std::log2(d / (trbdf2::d_over_h * h_ref_))));
+  auto it = cache_.find(key);
+  if (it != cache_.end()) {
+    it->second->used = ++use_clock_;
+    return *it->second;
+  }
+  if (static_cast<int>(cache_.size()) >= opt_.cache) {  // evict the least recently used
+    auto lru = cache_.begin();
+    for (auto j = cache_.begin(); j != cache_.end(); ++j)
+      if (j->second->used < lru->second->used) lru = j;
+    cache_.erase(lru);
+  }
+  auto f = std::make_unique<Factor>();
+  f->d = d;
+  fem::SparseMatrix Md(M_.size(), M_.size());
+  Md.reserve(Eigen::VectorXi::Constant(M_.size(), 1));
+  for (int i = 0; i < M_.size(); ++i) Md.insert(i, i) = M_[i];
+  f->A = Md + d * C_ + (d * d) * K_;
+  const int ndof = block_.numDofs(), nb = int(bulk_.size()), nc = int(tang_.size());
+  std::vector<int> bmap(ndof, -1), cmap(ndof, -1);
+  for (int i = 0; i < nb; ++i) bmap[bulk_[i]] = i;
+  for (int i = 0; i < nc; ++i) cmap[tang_[i]] = i;
+  f->Abb.compute(detail::submatrix(f->A, bmap, nb, bmap, nb));
+  if (f->Abb.info() != Eigen::Success) throw std::runtime_error("implicit: A_bb is not positive definite");
+  f->Abc = detail::submatrix(f->A, bmap, nb, cmap, nc);
+  const Eigen::MatrixXd Acc = Eigen::MatrixXd(detail::submatrix(f->A, cmap, nc, cmap, nc));
+  const Eigen::MatrixXd X = f->Abb.solve(Eigen::MatrixXd(f->Abc));
+  f->S = Acc - Eigen::MatrixXd(f->Abc.transpose() * X);
+  f->used = ++use_clock_;
+  ++stats_.factorizations;
+  auto& ref = *f;
+  cache_[key] = std::move(f);
+  return ref;
+}
+
+bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
+                                    const Eigen::VectorXd& vbase, double ts, Stage& out) {
+  Factor& F = factor(d);
+  const auto& law = block_.law();
+  const auto& c = block_.contact();
+  const auto& mask = block_.constraintMask();
+  const int nb = int(bulk_.size()), nc = int(tang_.size());
+  // Known velocities land the known dofs where they must be: q = q_base + d v.
+  Eigen::VectorXd vk = Eigen::VectorXd::Zero(q_.size());
+  const double U = drive_.displacement(ts);
+  for (int k : known_) vk[k] = ((mask[k] == 1 ? U : 0.0) - qbase[k]) / d;  // contact z: 0
+  // b = M v_base + d (f_p - K q_base) - A v_known, on the free dofs.
+  const Eigen::VectorXd bfull = M_.cwiseProduct(vbase) + d * (block_.pressureForce() - K_ * qbase) - F.A * vk;
+  Eigen::VectorXd bb(nb), bc(nc);
+  for (int i = 0; i < nb; ++i) bb[i] = bfull[bulk_[i]];
+  for (int i = 0; i < nc; ++i) bc[i] = bfull[tang_[i]];
+  const Eigen::VectorXd y = F.Abb.solve(bb);
+  const Eigen::VectorXd g = bc - F.Abc.transpose() * y;
+
+  // Semismooth Newton on H(v_c) = S v_c - d F(v_c) - g.
+  Eigen::VectorXd vc(nc);
+  for (int i = 0; i < nc; ++i) vc[i] = out.v[tang_[i]];
+  const int nn = int(c.nodes.size());
+  auto nodeVelocity = [&](const Eigen::VectorXd& x, int i) {
+    const int n = c.nodes[i];
+    Eigen::Vector2d w;
+    for (int k = 0; k < 2; ++k) {
+      const int dof = 3 * n + k;
+      w[k] = where_[dof] < 0 ? x[-1 - where_[dof]] : 0.0;  // symmetry x is known zero
+    }
+    return w;
+  };
+  std::vector<int> tslot(2 * nn, -1);  // (node, k) -> tangential index
+  for (int i = 0; i < nc; ++i) tslot[2 * tang_node_[i] + (tang_[i] % 3)] = i;
+  auto residual = [&](const Eigen::VectorXd& x, Eigen::VectorXd& H, Eigen::MatrixXd* J,
+                      std::vector<char>* branches) {
+    H = F.S * x - g;
+    if (J) *J = F.S;
+    if (branches) branches->assign(nn, 0);
+    for (int i = 0; i < nn; ++i) {
+      Eigen::Vector2d Fi;
+      Eigen::Matrix2d Ji;
+      const Eigen::Vector2d w = nodeVelocity(x, i);
+      friction(law, fz_lag_[i], w, Fi, Ji);
+      if (branches) (*branches)[i] = char(law.branch(w.norm()));
+      for (int k = 0; k < 2; ++k) {
+        const int a = tslot[2 * i + k];
+        if (a < 0) continue;
+        H[a] -= d * Fi[k];
+        if (J)
+          for (int l = 0; l < 2; ++l)
+            if (tslot[2 * i + l] >= 0) (*J)(a, tslot[2 * i + l]) -= d * Ji(k, l);
+      }
+    }
+    return H.squaredNorm();
+  };
+  Eigen::VectorXd H, Ht, vt;
+  Eigen::MatrixXd J;
+  std::vector<char> br;
+  double phi = residual(vc, H, &J, &br);
+  const double V = block_.loading().V;
+  bool converged = false;
+  for (int it = 0; it < 40 && !converged; ++it) {
+    ++stats_.newton_iterations;
+    // Reuse the LU while every node stays in the static branch (its Jacobian is
+    // then constant up to the lagged f_z): an inexact Newton that converges in a
+    // couple of iterations instead of a dense factorization per iteration.
+    const bool all_static = std::all_of(br.begin(), br.end(), [](char b) { return b == 0; });
+    if (!(F.lu_valid && all_static && F.lu_branches == br && it == 0)) {
+      F.lu.compute(J);
+      F.lu_branches = br;
+      F.lu_valid = true;
+      ++stats_.lu;
+    }
+    const Eigen::VectorXd dv = -F.lu.solve(H);
+    if (!dv.allFinite()) return false;
+    double step = 1.0, phit = 0;
+    for (int ls = 0; ls < 30; ++ls) {
+      vt = vc + step * dv;
+      phit = residual(vt, Ht, nullptr, nullptr);
+      if (phit <= (1.0 - 1e-4 * step) * phi || phit == 0.0) break;
+      step *= 0.5;
+    }
+    vc = vt;
+    const double scale = V + vc.cwiseAbs().maxCoeff();
+    converged = step * dv.cwiseAbs().maxCoeff() <= 1e-11 * scale;
+    phi = residual(vc, H, &J, &br);
+  }
+  if (!converged) return false;
+
+  // Recover the bulk velocities, positions and the reactions on the known dofs.
+  const Eigen::VectorXd vb = F.Abb.solve(bb - F.Abc * vc);
+  out.v = vk;
+  for (int i = 0; i < nb; ++i) out.v[bulk_[i]] = vb[i];
+  for (int i = 0; i < nc; ++i) out.v[tang_[i]] = vc[i];
+  out.q = qbase + d * out.v;
+  out.a = (out.v - vbase) / d;
+  const Eigen::VectorXd R = block_.pressureForce() - K_ * out.q - C_ * out.v;
+  out.f_sub = M_.cwiseProduct(out.a) - R;  // on known dofs: the substrate / plate / symmetry force
+  return out.v.allFinite();
+}
+
+double ImplicitIntegrator::errorNorm(double h, double d, const Stage& s0, const Stage& sg,
+                                     const Stage& s1) {
+  Factor& F = factor(d);
+  const int ndof = block_.numDofs(), nb = int(bulk_.size()), nc = int(tang_.size());
+  Eigen::VectorXd rq(ndof), rv(ndof);
+  for (int i = 0; i < ndof; ++i) {
+    rq[i] = trbdf2::errorFromSlopes(h, s0.v[i], sg.v[i], s1.v[i]);
+    rv[i] = trbdf2::errorFromSlopes(h, s0.a[i], sg.a[i], s1.a[i]);
+  }
+  for (int k : known_) rq[k] = rv[k] = 0;
+  // Filter through (I - d J)^-1: (A - d J_F) e_v = M r_v - d K r_q on the free dofs.
+  const Eigen::VectorXd rhs = M_.cwiseProduct(rv) - d * (K_ * rq);
+  Eigen::VectorXd rb(nb), rc(nc);
+  for (int i = 0; i < nb; ++i) rb[i] = rhs[bulk_[i]];
+  for (int i = 0; i < nc; ++i) rc[i] = rhs[tang_[i]];
+  const Eigen::VectorXd ec = F.lu.solve(rc - F.Abc.transpose() * F.Abb.solve(rb));
+  const Eigen::VectorXd eb = F.Abb.solve(rb - F.Abc * ec);
+  const auto& ld = block_.loading();
+  const auto& mat = block_.bulk().material();
+  const double atol_v = opt_.tol * ld.V, atol_q = opt_.tol * ld.V * mat.etaT() / mat.E1();
+  double err = 0;
+  auto account = [&](int dof, double ev) {
+    const double eq = rq[dof] + d * ev;
+    err = std::max(err, std::abs(eq) / (atol_q + opt_.tol * std::abs(s1.q[dof])));
+    err = std::max(err, std::abs(ev) / (atol_v + opt_.tol * std::abs(s1.v[dof])));
+  };
+  for (int i = 0; i < nb; ++i) account(bulk_[i], eb[i]);
+  for (int i = 0; i < nc; ++i) account(tang_[i], ec[i]);
+  return std::isfinite(err) ? err : INFINITY;
+}
+
+void ImplicitIntegrator::step() {
+  const auto& c = block_.contact();
+  while (true) {
+    const double h = h_, d = trbdf2::d_over_h * h;
+    Stage s0{q_, v_, a_, {}}, sg{q_, v_, a_, {}}, s1{q_, v_, a_, {}};
+    bool ok = solveStage(d, q_ + d * v_, v_ + d * a_, t_ + trbdf2::gamma * h, sg);
+    if (ok) {
+      s1.v = sg.v;
+      ok = solveStage(d, trbdf2::a * sg.q + trbdf2::b * q_, trbdf2::a * sg.v + trbdf2::b * v_,
+                      t_ + h, s1);
+    }
+    const double err = ok ? errorNorm(h, d, s0, sg, s1) : INFINITY;
+    if (!ok || err > 1.0) {
+      ++stats_.rejected;
+      h_ = quantize(ctl_.reject(h, err));
+      if (h_ < opt_.dt_min) {
+        std::ostringstream s;
+        s << "step size fell below dt-min = " << opt_.dt_min << " at t = " << t_ << " ("
+          << (ok ? "error control" : "Newton did not converge") << ")";
+        diagnosis_ = s.str();
+        return;
+      }
+      continue;
+    }
+    // Accept: energies by the trapezoid rule over the step, then the new state.
+    const double r = block_.reportFactor();
+    auto frictionPower = [&](const Eigen::VectorXd& v, const Eigen::VectorXd& fz) {
+      double p = 0;
+      for (std::size_t i = 0; i < c.nodes.size(); ++i) {
+        const int n = c.nodes[i];
+        const Eigen::Vector2d w(v[3 * n], v[3 * n + 1]);
+        Eigen::Vector2d F;
+        Eigen::Matrix2d J;
+        friction(block_.law(), fz[i], w, F, J);
+        p -= F.dot(w);
+      }
+      return p;
+    };
+    double FT1 = 0;
+    for (int n : block_.plateNodes()) FT1 += s1.f_sub[3 * n + 1];
+    const double dU = drive_.displacement(t_ + h) - drive_.displacement(t_);
+    e_.plate_work += r * 0.5 * (FT_ + FT1) * dU;
+    e_.pressure_work += r * block_.pressureForce().dot(s1.q - q_);
+    e_.viscous += r * 0.5 * h * (v_.dot(C_ * v_) + s1.v.dot(C_ * s1.v));
+    e_.friction += r * 0.5 * h * (frictionPower(v_, fz_lag_) + frictionPower(s1.v, fz_lag_));
+    for (std::size_t i = 0; i < c.nodes.size(); ++i) {
+      const int n = c.nodes[i];
+      fz_[i] = s1.f_sub[3 * n + 2];
+      Eigen::Vector2d F;
+      Eigen::Matrix2d J;
+      friction(block_.law(), fz_lag_[i], Eigen::Vector2d(s1.v[3 * n], s1.v[3 * n + 1]), F, J);
+      ft_.row(i) = F.transpose();
+    }
+    fz_lag_ = fz_.cwiseMax(0.0);
+    q_ = s1.q;
+    v_ = s1.v;
+    // Contact switches: open where the substrate would pull, close on return to z = 0.
+    bool switched = false;
+    std::vector<int> landed;
+    for (std::size_t i = 0; i < c.nodes.size(); ++i) {
+      const int n = c.nodes[i];
+      if (!open_[i] && fz_[i] < 0) { open_[i] = 1; switched = true; }
+      else if (open_[i] && q_[3 * n + 2] < 0) {
+        // Land it on z = 0 now: a known velocity -u_z/d that closes the gap within
+        // the next stage would grow without bound as d shrinks.
+        open_[i] = 0;
+        switched = true;
+        q_[3 * n + 2] = 0;
+        v_[3 * n + 2] = 0;  // an inelastic landing
+        landed.push_back(3 * n + 2);
+      }
+      if (open_[i]) fz_[i] = fz_lag_[i] = 0;
+    }
+    if (switched) {
+      ++stats_.contact_switches;
+      classify();
+    }
+    a_ = s1.a;
+    for (int dof : landed) a_[dof] = 0;
+    FT_ = FT1;
+    t_ += h;
+    h_last_ = h;
+    ++stats_.accepted;
+    h_ = quantize(std::min(ctl_.accept(h, err), opt_.dt_max));
+    return;
+  }
+}
+
+Sample ImplicitIntegrator::observe() const {
+  Sample s;
+  s.t = t_;
+  s.U = drive_.displacement(t_);
+  s.FT_FN = FT_ * block_.reportFactor() / block_.normalForce();
+  const auto& c = block_.contact();
+  double slip = 0, vmax = 0;
+  for (std::size_t i = 0; i < c.nodes.size(); ++i) {
+    const int n = c.nodes[i];
+    const double vt = std::hypot(v_[3 * n], v_[3 * n + 1]);
+    if (block_.law().slipping(vt)) slip += c.area[i];
+    vmax = std::max(vmax, vt);
+  }
+  s.S_tilde = std::min(1.0, slip / c.total_area);
+  s.v_max = vmax;
+  return s;
+}
+
+Energies ImplicitIntegrator::energies() const {
+  Energies e = e_;
+  const double r = block_.reportFactor();
+  e.elastic = r * block_.bulk().elasticEnergy(q_);
+  e.kinetic = r * 0.5 * v_.cwiseProduct(v_).dot(M_);
+  return e;
+}
+
+}  // namespace groove
