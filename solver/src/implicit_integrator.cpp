@@ -74,7 +74,6 @@ ImplicitIntegrator::ImplicitIntegrator(const BlockModel& block, const Relaxation
   v_ = Eigen::VectorXd::Zero(ndof);
   a_ = v_;
   fz_ = relaxed.f_z;
-  fz_lag_ = fz_;
   ft_ = relaxed.f_t;
   h_ = h_ref_ = opt_.dt_initial;
   FT_ = relaxed.plate_force / block.reportFactor();
@@ -187,6 +186,7 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
     }
     return w;
   };
+  Eigen::VectorXd fzu = out.fz.size() == nn ? out.fz : fz_;  // normal forces, iterated
   std::vector<int> tslot(2 * nn, -1);  // (node, k) -> tangential index
   for (int i = 0; i < nc; ++i) tslot[2 * tang_node_[i] + (tang_[i] % 3)] = i;
   auto residual = [&](const Eigen::VectorXd& x, Eigen::VectorXd& H, Eigen::MatrixXd* J,
@@ -198,7 +198,7 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
       Eigen::Vector2d Fi;
       Eigen::Matrix2d Ji;
       const Eigen::Vector2d w = nodeVelocity(x, i);
-      friction(law, fz_lag_[i], w, Fi, Ji);
+      friction(law, fzu[i], w, Fi, Ji);
       if (branches) (*branches)[i] = char(law.branch(w.norm()));
       for (int k = 0; k < 2; ++k) {
         const int a = tslot[2 * i + k];
@@ -214,49 +214,63 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
   Eigen::VectorXd H, Ht, vt;
   Eigen::MatrixXd J;
   std::vector<char> br;
-  double phi = residual(vc, H, &J, &br);
   const double V = block_.loading().V;
-  bool converged = false;
-  for (int it = 0; it < 40 && !converged; ++it) {
-    ++stats_.newton_iterations;
-    // Reuse the LU while every node stays in the static branch (its Jacobian is
-    // then constant up to the lagged f_z): an inexact Newton that converges in a
-    // couple of iterations instead of a dense factorization per iteration.
-    const bool all_static = std::all_of(br.begin(), br.end(), [](char b) { return b == 0; });
-    if (!(F.lu_valid && all_static && F.lu_branches == br && it == 0)) {
-      F.lu.compute(J);
-      F.lu_branches = br;
-      F.lu_valid = true;
-      ++stats_.lu;
+  for (int outer = 0; outer < 30; ++outer) {
+    double phi = residual(vc, H, &J, &br);
+    bool converged = false;
+    for (int it = 0; it < 40 && !converged; ++it) {
+      ++stats_.newton_iterations;
+      // Reuse the LU while every node stays in the static branch (its Jacobian is
+      // then constant up to f_z): an inexact Newton that converges in a couple of
+      // iterations instead of a dense factorization per iteration.
+      // Otherwise reuse it for the first iterations while the branches are those it
+      // was built with (the fixed point on f_z restarts Newton from a close guess).
+      const bool all_static = std::all_of(br.begin(), br.end(), [](char b) { return b == 0; });
+      const bool reuse = F.lu_valid && F.lu_branches == br && (all_static ? it == 0 : it < 2 && outer > 0);
+      if (!reuse) {
+        F.lu.compute(J);
+        F.lu_branches = br;
+        F.lu_valid = true;
+        ++stats_.lu;
+      }
+      const Eigen::VectorXd dv = -F.lu.solve(H);
+      if (!dv.allFinite()) return false;
+      double step = 1.0, phit = 0;
+      for (int ls = 0; ls < 30; ++ls) {
+        vt = vc + step * dv;
+        phit = residual(vt, Ht, nullptr, nullptr);
+        if (phit <= (1.0 - 1e-4 * step) * phi || phit == 0.0) break;
+        step *= 0.5;
+      }
+      vc = vt;
+      const double scale = V + vc.cwiseAbs().maxCoeff();
+      converged = step * dv.cwiseAbs().maxCoeff() <= 1e-11 * scale;
+      phi = residual(vc, H, &J, &br);
     }
-    const Eigen::VectorXd dv = -F.lu.solve(H);
-    if (!dv.allFinite()) return false;
-    double step = 1.0, phit = 0;
-    for (int ls = 0; ls < 30; ++ls) {
-      vt = vc + step * dv;
-      phit = residual(vt, Ht, nullptr, nullptr);
-      if (phit <= (1.0 - 1e-4 * step) * phi || phit == 0.0) break;
-      step *= 0.5;
+    if (!converged) return false;
+    // The normal forces this velocity implies; repeat until they agree.
+    const Eigen::VectorXd vb = F.Abb.solve(bb - F.Abc * vc);
+    out.v = vk;
+    for (int i = 0; i < nb; ++i) out.v[bulk_[i]] = vb[i];
+    for (int i = 0; i < nc; ++i) out.v[tang_[i]] = vc[i];
+    out.q = qbase + d * out.v;
+    out.a = (out.v - vbase) / d;
+    const Eigen::VectorXd R = block_.pressureForce() - K_ * out.q - C_ * out.v;
+    out.f_sub = M_.cwiseProduct(out.a) - R;  // on known dofs: the substrate / plate / symmetry force
+    double change = 0, scale = 0;
+    for (int i = 0; i < nn; ++i) {
+      const double fz = open_[i] ? 0.0 : std::max(0.0, out.f_sub[3 * c.nodes[i] + 2]);
+      change = std::max(change, std::abs(fz - fzu[i]));
+      scale = std::max(scale, fz);
+      fzu[i] = fz;
     }
-    vc = vt;
-    const double scale = V + vc.cwiseAbs().maxCoeff();
-    converged = step * dv.cwiseAbs().maxCoeff() <= 1e-11 * scale;
-    phi = residual(vc, H, &J, &br);
+    if (change <= 1e-10 * scale) {
+      out.fz = fzu;
+      return out.v.allFinite();
+    }
   }
-  if (!converged) return false;
-
-  // Recover the bulk velocities, positions and the reactions on the known dofs.
-  const Eigen::VectorXd vb = F.Abb.solve(bb - F.Abc * vc);
-  out.v = vk;
-  for (int i = 0; i < nb; ++i) out.v[bulk_[i]] = vb[i];
-  for (int i = 0; i < nc; ++i) out.v[tang_[i]] = vc[i];
-  out.q = qbase + d * out.v;
-  out.a = (out.v - vbase) / d;
-  const Eigen::VectorXd R = block_.pressureForce() - K_ * out.q - C_ * out.v;
-  out.f_sub = M_.cwiseProduct(out.a) - R;  // on known dofs: the substrate / plate / symmetry force
-  return out.v.allFinite();
+  return false;
 }
-
 double ImplicitIntegrator::errorNorm(double h, double d, const Stage& s0, const Stage& sg,
                                      const Stage& s1) {
   Factor& F = factor(d);
@@ -292,10 +306,11 @@ void ImplicitIntegrator::step() {
   const auto& c = block_.contact();
   while (true) {
     const double h = h_, d = trbdf2::d_over_h * h;
-    Stage s0{q_, v_, a_, {}}, sg{q_, v_, a_, {}}, s1{q_, v_, a_, {}};
+    Stage s0{q_, v_, a_, {}, fz_}, sg{q_, v_, a_, {}, fz_}, s1{q_, v_, a_, {}, fz_};
     bool ok = solveStage(d, q_ + d * v_, v_ + d * a_, t_ + trbdf2::gamma * h, sg);
     if (ok) {
       s1.v = sg.v;
+      s1.fz = sg.fz;
       ok = solveStage(d, trbdf2::a * sg.q + trbdf2::b * q_, trbdf2::a * sg.v + trbdf2::b * v_,
                       t_ + h, s1);
     }
@@ -332,16 +347,15 @@ void ImplicitIntegrator::step() {
     e_.plate_work += r * 0.5 * (FT_ + FT1) * dU;
     e_.pressure_work += r * block_.pressureForce().dot(s1.q - q_);
     e_.viscous += r * 0.5 * h * (v_.dot(C_ * v_) + s1.v.dot(C_ * s1.v));
-    e_.friction += r * 0.5 * h * (frictionPower(v_, fz_lag_) + frictionPower(s1.v, fz_lag_));
+    e_.friction += r * 0.5 * h * (frictionPower(v_, fz_) + frictionPower(s1.v, s1.fz));
     for (std::size_t i = 0; i < c.nodes.size(); ++i) {
       const int n = c.nodes[i];
       fz_[i] = s1.f_sub[3 * n + 2];
       Eigen::Vector2d F;
       Eigen::Matrix2d J;
-      friction(block_.law(), fz_lag_[i], Eigen::Vector2d(s1.v[3 * n], s1.v[3 * n + 1]), F, J);
+      friction(block_.law(), s1.fz[i], Eigen::Vector2d(s1.v[3 * n], s1.v[3 * n + 1]), F, J);
       ft_.row(i) = F.transpose();
     }
-    fz_lag_ = fz_.cwiseMax(0.0);
     q_ = s1.q;
     v_ = s1.v;
     // Contact switches: open where the substrate would pull, close on return to z = 0.
@@ -359,7 +373,7 @@ void ImplicitIntegrator::step() {
         v_[3 * n + 2] = 0;  // an inelastic landing
         landed.push_back(3 * n + 2);
       }
-      if (open_[i]) fz_[i] = fz_lag_[i] = 0;
+      if (open_[i] || fz_[i] < 0) fz_[i] = 0;
     }
     if (switched) {
       ++stats_.contact_switches;

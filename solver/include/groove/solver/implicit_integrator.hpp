@@ -12,8 +12,9 @@
 // The friction is solved there by a semismooth Newton with a line search; its
 // law is piecewise linear, so once every node's branch is right one step is
 // exact, and the dense LU is reused across steps while the branches and d stay.
-// The normal contact force that scales the friction is lagged one step (the
-// paper: p hardly changes in time). A node whose normal force turns negative
+// The normal contact force that scales the friction is the stage's own (a
+// fixed point around the Newton: lagging it one step made the friction jump at
+// every step boundary, and the error control then held dt near 0.01). A node whose normal force turns negative
 // opens (its u_z joins the free dofs) and closes again when it comes back to
 // z = 0; each switch rebuilds the factorizations (rare: corner nodes).
 #include <Eigen/Core>
@@ -37,7 +38,7 @@ struct ImplicitOptions {
   double dt_min = 1e-10;  ///< below this the run fails with a diagnosis
   double dt_max = 0;      ///< 0: L 1e-4 / V
   double t_ramp = -1;     ///< plate acceleration time; < 0: eta_t / E1
-  int cache = 8;          ///< factorizations kept (one per step size)
+  int cache = 32;         ///< factorizations kept (one per step size)
   void validate() const;
 };
 
@@ -70,6 +71,7 @@ class ImplicitIntegrator : public Integrator {
   struct Factor;   // A_bb factorization and the condensed S for one d
   struct Stage {
     Eigen::VectorXd q, v, a, f_sub;  // f_sub: substrate/plate reaction forces on known dofs
+    Eigen::VectorXd fz;              // normal contact force per contact node (implicit)
   };
   Factor& factor(double d);
   bool solveStage(double d, const Eigen::VectorXd& qbase, const Eigen::VectorXd& vbase, double ts,
@@ -92,7 +94,7 @@ class ImplicitIntegrator : public Integrator {
   long use_clock_ = 0;
   StepController ctl_;
   double t_ = 0, h_ = 0, h_last_ = 0, h_ref_ = 0;
-  Eigen::VectorXd q_, v_, a_, fz_, fz_lag_;
+  Eigen::VectorXd q_, v_, a_, fz_;
   Eigen::MatrixX2d ft_;
   double FT_ = 0;
   Energies e_;
