@@ -176,7 +176,9 @@ class SimulateCommand : public Command {
       j["implicit"] = {{"accepted", is.accepted}, {"rejected", is.rejected},
                        {"newton_iterations", is.newton_iterations},
                        {"factorizations", is.factorizations}, {"lu", is.lu},
-                       {"contact_switches", is.contact_switches}};
+                       {"contact_switches", is.contact_switches},
+                       {"normal_iterations", is.normal_iterations},
+                       {"seconds", {{"factor", is.t_factor}, {"lu", is.t_lu}, {"newton", is.t_newton}}}};
     }
     j["nodes"] = block.mesh().numNodes();
     j["tetrahedra"] = block.mesh().numTets();

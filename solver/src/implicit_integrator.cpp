@@ -1,5 +1,6 @@
 #include "groove/solver/implicit_integrator.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -22,13 +23,16 @@ struct ImplicitIntegrator::Factor {
   fem::SparseMatrix A, Abc;  // full iteration matrix; bulk-tangential coupling
   Eigen::SimplicialLDLT<fem::SparseMatrix> Abb;
   Eigen::MatrixXd S;  // condensed onto the tangential contact dofs
+  Eigen::MatrixXd Gz;  // d f_z / d v_c times d: the normal forces are affine in v_c
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;  // of S - d J at the last Newton iterate
-  std::vector<char> lu_branches;            // branch pattern the LU was built with
   bool lu_valid = false;
   long used = 0;
 };
 
 namespace {
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 // Friction force on a node F = -phi(s) v/s, phi = mu(s) f_z, and dF/dv.
 void friction(const FrictionLaw& law, double fz, const Eigen::Vector2d& v, Eigen::Vector2d& F,
               Eigen::Matrix2d& J) {
@@ -131,6 +135,7 @@ ImplicitIntegrator::Factor& ImplicitIntegrator::factor(double d) {
       if (j->second->used < lru->second->used) lru = j;
     cache_.erase(lru);
   }
+  const double t0 = now();
   auto f = std::make_unique<Factor>();
   f->d = d;
   fem::SparseMatrix Md(M_.size(), M_.size());
@@ -147,8 +152,18 @@ ImplicitIntegrator::Factor& ImplicitIntegrator::factor(double d) {
   const Eigen::MatrixXd Acc = Eigen::MatrixXd(detail::submatrix(f->A, cmap, nc, cmap, nc));
   const Eigen::MatrixXd X = f->Abb.solve(Eigen::MatrixXd(f->Abc));
   f->S = Acc - Eigen::MatrixXd(f->Abc.transpose() * X);
+  // Normal reactions f_z = (A_z. v - b0_z) / d of the closed contact nodes, with
+  // v_b = A_bb^-1 (b_b - A_bc v_c): their v_c part is (A_zc - A_zb X) v_c / d.
+  const auto& cn = block_.contact().nodes;
+  std::vector<int> zmap(ndof, -1);
+  for (std::size_t i = 0; i < cn.size(); ++i)
+    if (!open_[i]) zmap[3 * cn[i] + 2] = int(i);
+  const int nz = int(cn.size());
+  f->Gz = Eigen::MatrixXd(detail::submatrix(f->A, zmap, nz, cmap, nc)) -
+          Eigen::MatrixXd(detail::submatrix(f->A, zmap, nz, bmap, nb)) * X;
   f->used = ++use_clock_;
   ++stats_.factorizations;
+  stats_.t_factor += now() - t0;
   auto& ref = *f;
   cache_[key] = std::move(f);
   return ref;
@@ -166,7 +181,8 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
   const double U = drive_.displacement(ts);
   for (int k : known_) vk[k] = ((mask[k] == 1 ? U : 0.0) - qbase[k]) / d;  // contact z: 0
   // b = M v_base + d (f_p - K q_base) - A v_known, on the free dofs.
-  const Eigen::VectorXd bfull = M_.cwiseProduct(vbase) + d * (block_.pressureForce() - K_ * qbase) - F.A * vk;
+  const Eigen::VectorXd bfull_raw = M_.cwiseProduct(vbase) + d * (block_.pressureForce() - K_ * qbase);
+  const Eigen::VectorXd bfull = bfull_raw - F.A * vk;
   Eigen::VectorXd bb(nb), bc(nc);
   for (int i = 0; i < nb; ++i) bb[i] = bfull[bulk_[i]];
   for (int i = 0; i < nc; ++i) bc[i] = bfull[tang_[i]];
@@ -186,11 +202,28 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
     }
     return w;
   };
-  Eigen::VectorXd fzu = out.fz.size() == nn ? out.fz : fz_;  // normal forces, iterated
+  // Normal forces as an affine function of v_c: fz = fz0 + Gz v_c / d (closed nodes).
+  Eigen::VectorXd fz0 = Eigen::VectorXd::Zero(nn);
+  {
+    Eigen::VectorXd w = vk;
+    for (int i = 0; i < nb; ++i) w[bulk_[i]] = y[i];
+    const Eigen::VectorXd Aw = F.A * w;
+    for (int i = 0; i < nn; ++i) {
+      const int z = 3 * c.nodes[i] + 2;
+      if (!open_[i]) fz0[i] = (Aw[z] - bfull_raw[z]) / d;
+    }
+  }
+  Eigen::VectorXd fzu(nn);
+  auto normalForces = [&](const Eigen::VectorXd& x) {
+    fzu = fz0 + F.Gz * x / d;
+    for (int i = 0; i < nn; ++i)
+      if (open_[i]) fzu[i] = 0;
+  };
   std::vector<int> tslot(2 * nn, -1);  // (node, k) -> tangential index
   for (int i = 0; i < nc; ++i) tslot[2 * tang_node_[i] + (tang_[i] % 3)] = i;
   auto residual = [&](const Eigen::VectorXd& x, Eigen::VectorXd& H, Eigen::MatrixXd* J,
                       std::vector<char>* branches) {
+    normalForces(x);
     H = F.S * x - g;
     if (J) *J = F.S;
     if (branches) branches->assign(nn, 0);
@@ -198,15 +231,18 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
       Eigen::Vector2d Fi;
       Eigen::Matrix2d Ji;
       const Eigen::Vector2d w = nodeVelocity(x, i);
-      friction(law, fzu[i], w, Fi, Ji);
+      const double fz = std::max(fzu[i], 0.0);
+      friction(law, fz, w, Fi, Ji);
       if (branches) (*branches)[i] = char(law.branch(w.norm()));
       for (int k = 0; k < 2; ++k) {
         const int a = tslot[2 * i + k];
         if (a < 0) continue;
         H[a] -= d * Fi[k];
-        if (J)
-          for (int l = 0; l < 2; ++l)
-            if (tslot[2 * i + l] >= 0) (*J)(a, tslot[2 * i + l]) -= d * Ji(k, l);
+        if (!J) continue;
+        for (int l = 0; l < 2; ++l)
+          if (tslot[2 * i + l] >= 0) (*J)(a, tslot[2 * i + l]) -= d * Ji(k, l);
+        // F is proportional to f_z, which depends on every v_c through Gz.
+        if (fz > 0) J->row(a) -= (Fi[k] / fz) * F.Gz.row(i);
       }
     }
     return H.squaredNorm();
@@ -215,38 +251,49 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
   Eigen::MatrixXd J;
   std::vector<char> br;
   const double V = block_.loading().V;
-  for (int outer = 0; outer < 30; ++outer) {
+  {
+    ++stats_.normal_iterations;
+    const double tn = now();
     double phi = residual(vc, H, &J, &br);
     bool converged = false;
-    for (int it = 0; it < 40 && !converged; ++it) {
+    // Chord iterations on a cached LU of S - d J, refreshed when it stops
+    // paying: a line search that fails, or a residual reduction worse than 0.3.
+    // The law is piecewise linear, so with a fresh LU and the right branches one
+    // iteration is exact; in long sticking phases the same LU serves many steps.
+    bool fresh = false;
+    for (int it = 0; it < 60 && !converged; ++it) {
       ++stats_.newton_iterations;
-      // Reuse the LU while every node stays in the static branch (its Jacobian is
-      // then constant up to f_z): an inexact Newton that converges in a couple of
-      // iterations instead of a dense factorization per iteration.
-      // Otherwise reuse it for the first iterations while the branches are those it
-      // was built with (the fixed point on f_z restarts Newton from a close guess).
-      const bool all_static = std::all_of(br.begin(), br.end(), [](char b) { return b == 0; });
-      const bool reuse = F.lu_valid && F.lu_branches == br && (all_static ? it == 0 : it < 2 && outer > 0);
-      if (!reuse) {
+      if (!F.lu_valid) {
+        const double t0 = now();
         F.lu.compute(J);
-        F.lu_branches = br;
+        stats_.t_lu += now() - t0;
         F.lu_valid = true;
+        fresh = true;
         ++stats_.lu;
       }
       const Eigen::VectorXd dv = -F.lu.solve(H);
       if (!dv.allFinite()) return false;
       double step = 1.0, phit = 0;
+      bool descent = false;
       for (int ls = 0; ls < 30; ++ls) {
         vt = vc + step * dv;
         phit = residual(vt, Ht, nullptr, nullptr);
-        if (phit <= (1.0 - 1e-4 * step) * phi || phit == 0.0) break;
+        if (phit <= (1.0 - 1e-4 * step) * phi || phit == 0.0) { descent = true; break; }
         step *= 0.5;
       }
-      vc = vt;
+      if (!descent) {
+        if (fresh) return false;  // even a fresh Jacobian finds no descent
+        F.lu_valid = false;       // retry with a fresh one
+        continue;
+      }
       const double scale = V + vc.cwiseAbs().maxCoeff();
-      converged = step * dv.cwiseAbs().maxCoeff() <= 1e-11 * scale;
+      converged = (step == 1.0 && dv.cwiseAbs().maxCoeff() <= 1e-11 * scale) || phit == 0.0;
+      if (!converged && phit > 0.09 * phi) F.lu_valid = false;  // slow: refresh the LU
+      vc = vt;
       phi = residual(vc, H, &J, &br);
+      fresh = false;
     }
+    stats_.t_newton += now() - tn;
     if (!converged) return false;
     // The normal forces this velocity implies; repeat until they agree.
     const Eigen::VectorXd vb = F.Abb.solve(bb - F.Abc * vc);
@@ -257,19 +304,10 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
     out.a = (out.v - vbase) / d;
     const Eigen::VectorXd R = block_.pressureForce() - K_ * out.q - C_ * out.v;
     out.f_sub = M_.cwiseProduct(out.a) - R;  // on known dofs: the substrate / plate / symmetry force
-    double change = 0, scale = 0;
-    for (int i = 0; i < nn; ++i) {
-      const double fz = open_[i] ? 0.0 : std::max(0.0, out.f_sub[3 * c.nodes[i] + 2]);
-      change = std::max(change, std::abs(fz - fzu[i]));
-      scale = std::max(scale, fz);
-      fzu[i] = fz;
-    }
-    if (change <= 1e-10 * scale) {
-      out.fz = fzu;
-      return out.v.allFinite();
-    }
+    normalForces(vc);
+    out.fz = fzu.cwiseMax(0.0);
+    return out.v.allFinite();
   }
-  return false;
 }
 double ImplicitIntegrator::errorNorm(double h, double d, const Stage& s0, const Stage& sg,
                                      const Stage& s1) {
@@ -385,7 +423,9 @@ void ImplicitIntegrator::step() {
     t_ += h;
     h_last_ = h;
     ++stats_.accepted;
-    h_ = quantize(std::min(ctl_.accept(h, err), opt_.dt_max));
+    // Grow by at least two rungs or not at all: every new rung is a factorization.
+    const double proposal = quantize(std::min(ctl_.accept(h, err), opt_.dt_max));
+    h_ = proposal > h && proposal < 1.4 * h ? h : proposal;
     return;
   }
 }

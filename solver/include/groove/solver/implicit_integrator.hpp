@@ -38,13 +38,14 @@ struct ImplicitOptions {
   double dt_min = 1e-10;  ///< below this the run fails with a diagnosis
   double dt_max = 0;      ///< 0: L 1e-4 / V
   double t_ramp = -1;     ///< plate acceleration time; < 0: eta_t / E1
-  int cache = 32;         ///< factorizations kept (one per step size)
+  int cache = 48;         ///< factorizations kept (one per step size)
   void validate() const;
 };
 
 struct ImplicitStats {
   long accepted = 0, rejected = 0, newton_iterations = 0, factorizations = 0, lu = 0;
-  long contact_switches = 0;
+  long contact_switches = 0, normal_iterations = 0;
+  double t_factor = 0, t_lu = 0, t_newton = 0, t_rest = 0;  ///< wall seconds by phase
 };
 
 class ImplicitIntegrator : public Integrator {
