@@ -36,7 +36,9 @@ TEST(TrBdf2, IsSecondOrderAndLStable) {
     double y = 1, h = 1.0 / n;
     for (int i = 0; i < n; ++i) y = trbdf2Step(lam, [](double) { return 0.0; }, i * h, y, h).y1;
     const double err = std::abs(y - std::exp(-1.0));
-    if (prev > 0) EXPECT_NEAR(prev / err, 4.0, 0.1);
+    if (prev > 0) {
+      EXPECT_NEAR(prev / err, 4.0, 0.1);
+    }
     prev = err;
   }
   // amplification factor -> 0 as h lam -> -inf (L-stability)
