@@ -1,6 +1,7 @@
 #include "groove/solver/block.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
@@ -55,6 +56,31 @@ BlockModel::BlockModel(Mesh mesh, const GrooveDesign& design, const Material& ma
   mask_.assign(numDofs(), 0);
   for (int n : plate_) mask_[3 * n + 1] = 1;
   for (int n : symmetry_) mask_[3 * n + 0] = 2;
+}
+
+Sample BlockModel::observe(double t, double U, double plate_force, const Eigen::VectorXd& v) const {
+  Sample s;
+  s.t = t;
+  s.U = U;
+  s.FT_FN = plate_force * reportFactor() / normalForce();
+  double slip = 0, vmax = 0;
+  for (std::size_t i = 0; i < contact_.nodes.size(); ++i) {
+    const int n = contact_.nodes[i];
+    const double vt = std::hypot(v[3 * n], v[3 * n + 1]);
+    if (law_.slipping(vt)) slip += contact_.area[i];
+    vmax = std::max(vmax, vt);
+  }
+  s.S_tilde = std::min(1.0, slip / contact_.total_area);
+  s.v_max = vmax;
+  return s;
+}
+
+double BlockModel::kineticEnergy(const Eigen::VectorXd& v) const {
+  return reportFactor() * 0.5 * v.cwiseProduct(v).dot(mass_);
+}
+
+double BlockModel::elasticEnergy(const Eigen::VectorXd& u) const {
+  return reportFactor() * bulk_.elasticEnergy(u);
 }
 
 }  // namespace groove

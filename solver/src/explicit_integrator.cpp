@@ -52,7 +52,7 @@ ExplicitIntegrator::ExplicitIntegrator(const BlockModel& block, const Relaxation
   zero_ = v_;
   fz_ = relaxed.f_z;
   ft_ = relaxed.f_t;
-  e_.elastic = block.bulk().elasticEnergy(u_) * block.reportFactor();
+  e_.elastic = block.elasticEnergy(u_);
   e_.initial = e_.elastic;
 }
 
@@ -123,29 +123,13 @@ void ExplicitIntegrator::step() {
 }
 
 Sample ExplicitIntegrator::observe() const {
-  Sample s;
-  s.t = t_;
-  s.U = drive_.displacement(t_);
-  s.FT_FN = FT_ * block_.reportFactor() / block_.normalForce();
-  const auto& c = block_.contact();
-  const auto& law = block_.law();
-  double slip = 0, vmax = 0;
-  for (std::size_t i = 0; i < c.nodes.size(); ++i) {
-    const int n = c.nodes[i];
-    const double vt = std::hypot(v_[3 * n], v_[3 * n + 1]);
-    if (law.slipping(vt)) slip += c.area[i];
-    vmax = std::max(vmax, vt);
-  }
-  s.S_tilde = std::min(1.0, slip / c.total_area);
-  s.v_max = vmax;
-  return s;
+  return block_.observe(t_, drive_.displacement(t_), FT_, v_);
 }
 
 Energies ExplicitIntegrator::energies() const {
   Energies e = e_;
-  const double r = block_.reportFactor();
-  e.elastic = r * block_.bulk().elasticEnergy(u_);
-  e.kinetic = r * 0.5 * v_.cwiseProduct(v_).dot(block_.mass());
+  e.elastic = block_.elasticEnergy(u_);
+  e.kinetic = block_.kineticEnergy(v_);
   return e;
 }
 

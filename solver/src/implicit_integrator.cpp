@@ -81,7 +81,7 @@ ImplicitIntegrator::ImplicitIntegrator(const BlockModel& block, const Relaxation
   ft_ = relaxed.f_t;
   h_ = h_ref_ = opt_.dt_initial;
   FT_ = relaxed.plate_force / block.reportFactor();
-  e_.elastic = block.bulk().elasticEnergy(q_) * block.reportFactor();
+  e_.elastic = block.elasticEnergy(q_);
   e_.initial = e_.elastic;
 }
 
@@ -431,28 +431,13 @@ void ImplicitIntegrator::step() {
 }
 
 Sample ImplicitIntegrator::observe() const {
-  Sample s;
-  s.t = t_;
-  s.U = drive_.displacement(t_);
-  s.FT_FN = FT_ * block_.reportFactor() / block_.normalForce();
-  const auto& c = block_.contact();
-  double slip = 0, vmax = 0;
-  for (std::size_t i = 0; i < c.nodes.size(); ++i) {
-    const int n = c.nodes[i];
-    const double vt = std::hypot(v_[3 * n], v_[3 * n + 1]);
-    if (block_.law().slipping(vt)) slip += c.area[i];
-    vmax = std::max(vmax, vt);
-  }
-  s.S_tilde = std::min(1.0, slip / c.total_area);
-  s.v_max = vmax;
-  return s;
+  return block_.observe(t_, drive_.displacement(t_), FT_, v_);
 }
 
 Energies ImplicitIntegrator::energies() const {
   Energies e = e_;
-  const double r = block_.reportFactor();
-  e.elastic = r * block_.bulk().elasticEnergy(q_);
-  e.kinetic = r * 0.5 * v_.cwiseProduct(v_).dot(M_);
+  e.elastic = block_.elasticEnergy(q_);
+  e.kinetic = block_.kineticEnergy(v_);
   return e;
 }
 

@@ -9,8 +9,55 @@
 namespace groove {
 
 namespace {
-fem::SparseMatrix restrict(const fem::SparseMatrix& K, const std::vector<int>& map, int nfree) {
-  return detail::submatrix(K, map, nfree, map, nfree);
+// K u = f on the free dofs (u = 0 on the fixed ones), plus optional springs kt
+// on some free dofs; factorized once, solved for many right-hand sides.
+class ConstrainedSolve {
+ public:
+  int factorize(const fem::SparseMatrix& K, const std::vector<char>& fixed,
+                const std::vector<int>& springs, double kt) {
+    const int ndof = static_cast<int>(fixed.size());
+    map_.assign(ndof, -1);
+    nfree_ = 0;
+    for (int d = 0; d < ndof; ++d)
+      if (!fixed[d]) map_[d] = nfree_++;
+    fem::SparseMatrix A = detail::submatrix(K, map_, nfree_, map_, nfree_);
+    for (int d : springs)
+      if (map_[d] >= 0) A.coeffRef(map_[d], map_[d]) += kt;
+    ldlt_.compute(A);
+    if (ldlt_.info() != Eigen::Success)
+      throw std::runtime_error("relaxation: the constrained stiffness is singular");
+    return 1;
+  }
+  Eigen::VectorXd solve(const Eigen::VectorXd& f) const {
+    Eigen::VectorXd rhs(nfree_);
+    for (std::size_t d = 0; d < map_.size(); ++d)
+      if (map_[d] >= 0) rhs[map_[d]] = f[d];
+    const Eigen::VectorXd x = ldlt_.solve(rhs);
+    Eigen::VectorXd u = Eigen::VectorXd::Zero(f.size());
+    for (std::size_t d = 0; d < map_.size(); ++d)
+      if (map_[d] >= 0) u[d] = x[map_[d]];
+    return u;
+  }
+
+ private:
+  std::vector<int> map_;
+  int nfree_ = 0;
+  Eigen::SimplicialLDLT<fem::SparseMatrix> ldlt_;
+};
+
+// Fixed dofs: the plate and symmetry constraints, u_z of closed contact nodes,
+// and u_x, u_y of the contact nodes marked stuck ('c') when `fix_stuck`.
+std::vector<char> fixedDofs(const BlockModel& block, const std::vector<char>& state, bool fix_stuck) {
+  const auto& mask = block.constraintMask();
+  std::vector<char> fixed(mask.begin(), mask.end());
+  for (auto& f : fixed) f = f != 0;
+  const auto& nodes = block.contact().nodes;
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    if (state[i] == 'o') continue;
+    fixed[3 * nodes[i] + 2] = 1;
+    if (fix_stuck && state[i] == 'c') fixed[3 * nodes[i]] = fixed[3 * nodes[i] + 1] = 1;
+  }
+  return fixed;
 }
 }  // namespace
 
@@ -35,39 +82,22 @@ RelaxationResult relax(const BlockModel& block, const RelaxationOptions& opt) {
   for (int n : contact.nodes) kt += K.coeff(3 * n, 3 * n) + K.coeff(3 * n + 1, 3 * n + 1);
   kt *= opt.penalty / (2.0 * nc);
 
-  std::vector<int> map(ndof);
-  Eigen::SimplicialLDLT<fem::SparseMatrix> ldlt;
-  int nfree = 0;
+  std::vector<int> springs;  // the tangential contact dofs
+  for (int n : contact.nodes)
+    for (int k = 0; k < 2; ++k) springs.push_back(3 * n + k);
+  ConstrainedSolve solver;
   bool refactor = true;
   for (r.iterations = 1; r.iterations <= opt.max_iterations; ++r.iterations) {
     if (refactor) {
-      std::vector<char> fixed(ndof, 0);
-      for (int d = 0; d < ndof; ++d) fixed[d] = mask[d] != 0;
-      for (int i = 0; i < nc; ++i)
-        if (!open[i]) fixed[3 * contact.nodes[i] + 2] = 1;
-      nfree = 0;
-      for (int d = 0; d < ndof; ++d) map[d] = fixed[d] ? -1 : nfree++;
-      fem::SparseMatrix A = restrict(K, map, nfree);
-      for (int i = 0; i < nc; ++i)
-        if (!open[i])
-          for (int k = 0; k < 2; ++k) {
-            const int d = map[3 * contact.nodes[i] + k];
-            if (d >= 0) A.coeffRef(d, d) += kt;
-          }
-      ldlt.compute(A);
-      if (ldlt.info() != Eigen::Success)
-        throw std::runtime_error("relaxation: the constrained stiffness is singular");
-      ++r.factorizations;
+      std::vector<char> state(nc);
+      for (int i = 0; i < nc; ++i) state[i] = open[i] ? 'o' : 's';
+      r.factorizations += solver.factorize(K, fixedDofs(block, state, false), springs, kt);
       refactor = false;
     }
     Eigen::VectorXd f = fp;
     for (int i = 0; i < nc; ++i)
       for (int k = 0; k < 2; ++k) f[3 * contact.nodes[i] + k] += r.f_t(i, k);
-    Eigen::VectorXd rhs(nfree);
-    for (int d = 0; d < ndof; ++d)
-      if (map[d] >= 0) rhs[map[d]] = f[d];
-    const Eigen::VectorXd x = ldlt.solve(rhs);
-    for (int d = 0; d < ndof; ++d) r.u[d] = map[d] >= 0 ? x[map[d]] : 0.0;
+    r.u = solver.solve(f);
 
     // Normal forces from equilibrium at the fixed z dofs; Uzawa update of lambda.
     const Eigen::VectorXd Ku = K * r.u;
@@ -115,30 +145,13 @@ RelaxationResult relax(const BlockModel& block, const RelaxationOptions& opt) {
   for (int i = 0; i < nc; ++i)
     if (r.state[i] == 's') dir.row(i) = r.f_t.row(i) / r.f_t.row(i).norm();
   for (int round = 0;; ++round) {
-    std::vector<char> fixed(ndof, 0);
-    for (int d = 0; d < ndof; ++d) fixed[d] = mask[d] != 0;
-    for (int i = 0; i < nc; ++i) {
-      const int n = contact.nodes[i];
-      if (r.state[i] == 'o') continue;
-      fixed[3 * n + 2] = 1;
-      if (r.state[i] == 'c') fixed[3 * n] = fixed[3 * n + 1] = 1;
-    }
-    nfree = 0;
-    for (int d = 0; d < ndof; ++d) map[d] = fixed[d] ? -1 : nfree++;
-    ldlt.compute(restrict(K, map, nfree));
-    if (ldlt.info() != Eigen::Success)
-      throw std::runtime_error("relaxation: the constrained stiffness is singular");
-    ++r.factorizations;
+    r.factorizations += solver.factorize(K, fixedDofs(block, r.state, true), {}, 0.0);
     for (int pass = 0; pass < 50; ++pass) {
       Eigen::VectorXd f = fp;
       for (int i = 0; i < nc; ++i)
         if (r.state[i] == 's')
           for (int k = 0; k < 2; ++k) f[3 * contact.nodes[i] + k] += mu_s * r.f_z[i] * dir(i, k);
-      Eigen::VectorXd rhs(nfree);
-      for (int d = 0; d < ndof; ++d)
-        if (map[d] >= 0) rhs[map[d]] = f[d];
-      const Eigen::VectorXd x = ldlt.solve(rhs);
-      for (int d = 0; d < ndof; ++d) r.u[d] = map[d] >= 0 ? x[map[d]] : 0.0;
+      r.u = solver.solve(f);
       const Eigen::VectorXd Ku = K * r.u;
       double change = 0, fz_max = 0;
       for (int i = 0; i < nc; ++i) {

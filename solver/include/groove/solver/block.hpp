@@ -16,6 +16,7 @@
 #include "groove/solver/fem/kelvin_voigt.hpp"
 #include "groove/solver/friction_law.hpp"
 #include "groove/solver/physics.hpp"
+#include "groove/solver/stick_slip.hpp"
 
 namespace groove {
 
@@ -48,6 +49,14 @@ class BlockModel {
   /// Prescribed dofs that never move: u_y of the plate (offset by U), u_x of symmetry.
   /// Returns a mask over dofs: 1 for plate y, 2 for symmetry x, 0 otherwise.
   const std::vector<char>& constraintMask() const { return mask_; }
+
+  /// The observables of a state: F_T/F_N from the model's plate force, and S~ and
+  /// v_max from the tangential velocities of the contact nodes. Shared by every
+  /// integrator so that they measure the same thing.
+  Sample observe(double t, double U, double plate_force, const Eigen::VectorXd& v) const;
+  /// Kinetic and elastic energy of a state, whole block.
+  double kineticEnergy(const Eigen::VectorXd& v) const;
+  double elasticEnergy(const Eigen::VectorXd& u) const;
 
  private:
   Mesh mesh_;
