@@ -261,19 +261,9 @@ ReducedDynamicsResult ReducedDynamics::run(
     if (run) run->addSample(s, h_used);
     if (progress) progress(s, analysis_);
 
-    if (opt_.cycles > 0 && analysis_.cycles() >= opt_.cycles) {
+    res.stop_reason = stopReason({opt_.cycles, opt_.stop_when_periodic, opt_.u_max}, analysis_, s);
+    if (!res.stop_reason.empty()) {
       res.finished = true;
-      res.stop_reason = "reached " + std::to_string(opt_.cycles) + " bulk slips";
-      break;
-    }
-    if (opt_.stop_when_periodic && analysis_.periodic()) {
-      res.finished = true;
-      res.stop_reason = "periodic stick-slip";
-      break;
-    }
-    if (opt_.u_max > 0 && s.U >= opt_.u_max) {
-      res.finished = true;
-      res.stop_reason = "reached u-max";
       break;
     }
   }

@@ -95,19 +95,9 @@ SimulationResult runStickSlip(const BlockModel& block, Integrator& in,
                                                  : d);
       break;
     }
-    if (opt.cycles > 0 && analysis.cycles() >= opt.cycles) {
+    res.stop_reason = stopReason({opt.cycles, opt.stop_when_periodic, opt.u_max}, analysis, s);
+    if (!res.stop_reason.empty()) {
       res.finished = true;
-      res.stop_reason = "reached " + std::to_string(opt.cycles) + " bulk slips";
-      break;
-    }
-    if (opt.stop_when_periodic && analysis.periodic()) {
-      res.finished = true;
-      res.stop_reason = "periodic stick-slip";
-      break;
-    }
-    if (opt.u_max > 0 && s.U >= opt.u_max) {
-      res.finished = true;
-      res.stop_reason = "reached u-max";
       break;
     }
     if (opt.max_steps > 0 && res.steps >= opt.max_steps) {

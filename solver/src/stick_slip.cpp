@@ -93,4 +93,12 @@ std::optional<double> StickSlipAnalysis::meanOverLast(double BulkSlip::*field) c
 std::optional<double> StickSlipAnalysis::muM() const { return meanOverLast(&BulkSlip::mu_peak); }
 std::optional<double> StickSlipAnalysis::Sc() const { return meanOverLast(&BulkSlip::S_c); }
 
+std::string stopReason(const StopRules& rules, const StickSlipAnalysis& a, const Sample& s) {
+  if (rules.cycles > 0 && a.cycles() >= rules.cycles)
+    return "reached " + std::to_string(rules.cycles) + " bulk slips";
+  if (rules.when_periodic && a.periodic()) return "periodic stick-slip";
+  if (rules.u_max > 0 && s.U >= rules.u_max) return "reached u-max";
+  return "";
+}
+
 }  // namespace groove

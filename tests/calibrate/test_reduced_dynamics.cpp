@@ -140,7 +140,9 @@ TEST(ReducedDynamics, ObservablesStayPhysical) {
     EXPECT_GE(s.S_tilde, 0.0);
     EXPECT_LE(s.S_tilde, 1.0);
     EXPECT_TRUE(std::isfinite(s.FT_FN));
-    if (s.t > 10.0) EXPECT_NEAR(s.U, 2.83e-5 * (s.t - 0.5 * 4.245 / m.material().E1()), 1e-12);
+    if (s.t > 10.0) {
+      EXPECT_NEAR(s.U, 2.83e-5 * (s.t - 0.5 * 4.245 / m.material().E1()), 1e-12);
+    }
   });
 }
 

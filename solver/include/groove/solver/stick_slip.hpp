@@ -20,6 +20,7 @@
 // * The run is periodic once the last `periodic_cycles` peaks agree within
 //   `periodic_tol` (relative); mu_M and S_c are then the means over those cycles.
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace groove {
@@ -81,5 +82,15 @@ class StickSlipAnalysis {
   double last_slow_S_ = 0;
   bool have_sample_ = false;
 };
+
+/// The stop rules every stick-slip run shares: a number of bulk slips, the
+/// periodic regime, a largest plate displacement (0 or false: not used).
+struct StopRules {
+  int cycles = 0;
+  bool when_periodic = false;
+  double u_max = 0;
+};
+/// The reason to stop after sample s, or an empty string to go on.
+std::string stopReason(const StopRules& rules, const StickSlipAnalysis& a, const Sample& s);
 
 }  // namespace groove
