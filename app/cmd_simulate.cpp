@@ -177,7 +177,7 @@ class SimulateCommand : public Command {
                        {"newton_iterations", is.newton_iterations},
                        {"factorizations", is.factorizations}, {"lu", is.lu},
                        {"contact_switches", is.contact_switches},
-                       {"normal_iterations", is.normal_iterations},
+                       {"stages", is.stages},
                        {"seconds", {{"factor", is.t_factor}, {"lu", is.t_lu}, {"newton", is.t_newton}}}};
     }
     j["nodes"] = block.mesh().numNodes();

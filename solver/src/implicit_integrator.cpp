@@ -252,7 +252,7 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
   std::vector<char> br;
   const double V = block_.loading().V;
   {
-    ++stats_.normal_iterations;
+    ++stats_.stages;
     const double tn = now();
     double phi = residual(vc, H, &J, &br);
     bool converged = false;

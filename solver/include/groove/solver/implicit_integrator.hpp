@@ -9,14 +9,19 @@
 // constant for a given d, so it is factorized once per step size (step sizes are
 // quantized to a ladder 2^(k/4) and the factorizations cached) and condensed
 // onto the tangential contact dofs: S = A_cc - A_cb A_bb^-1 A_bc (dense, small).
-// The friction is solved there by a semismooth Newton with a line search; its
-// law is piecewise linear, so once every node's branch is right one step is
-// exact, and the dense LU is reused across steps while the branches and d stay.
-// The normal contact force that scales the friction is the stage's own (a
-// fixed point around the Newton: lagging it one step made the friction jump at
-// every step boundary, and the error control then held dt near 0.01). A node whose normal force turns negative
-// opens (its u_z joins the free dofs) and closes again when it comes back to
-// z = 0; each switch rebuilds the factorizations (rare: corner nodes).
+// The friction is solved there by a semismooth (chord) Newton with a line
+// search on a cached dense LU of S - d J, refreshed when convergence slows; the
+// law is piecewise linear, so with a fresh LU and the right branches one
+// iteration is exact, and in sticking phases one LU serves many steps.
+// The normal contact forces that scale the friction are implicit too: they are
+// affine in the tangential velocities (Gz = A_zc - A_zb A_bb^-1 A_bc), which
+// enters the Newton Jacobian (lagging them one step made the friction jump at
+// every step boundary, and the error control then held dt near 0.01). A node
+// whose normal force turns negative opens (its u_z joins the free dofs) and
+// closes again when it comes back to z = 0; each switch rebuilds the
+// factorizations (rare: corner nodes). The static branch of the friction uses
+// the slope mu(v_e+)/v_e, which closes the 4e-4 jump of the paper's law at v_e
+// (a node whose balance fell into that gap had no root at any step size).
 #include <Eigen/Core>
 #include <Eigen/Dense>
 #include <Eigen/SparseCholesky>
@@ -44,7 +49,7 @@ struct ImplicitOptions {
 
 struct ImplicitStats {
   long accepted = 0, rejected = 0, newton_iterations = 0, factorizations = 0, lu = 0;
-  long contact_switches = 0, normal_iterations = 0;
+  long contact_switches = 0, stages = 0;
   double t_factor = 0, t_lu = 0, t_newton = 0, t_rest = 0;  ///< wall seconds by phase
 };
 
@@ -101,7 +106,6 @@ class ImplicitIntegrator : public Integrator {
   Energies e_;
   ImplicitStats stats_;
   std::string diagnosis_;
-  Eigen::VectorXd newton_lu_fz_;  // f_z the cached LU was built with
 };
 
 }  // namespace groove
