@@ -5,6 +5,8 @@
 #include <limits>
 #include <sstream>
 
+#include <Eigen/CholmodSupport>
+
 #include "groove/geometry/parameter.hpp"
 #include "sparse_util.hpp"
 
@@ -16,12 +18,46 @@ void ImplicitOptions::validate() const {
   require("dt-min", dt_min, positive());
   require("dt-max", dt_max, nonNegative());
   require("cache", cache >= 1, "must be >= 1");
+  require("linear-solver", linear_solver == "ldlt" || linear_solver == "cholmod",
+          "must be 'ldlt' (Eigen simplicial) or 'cholmod' (supernodal)");
 }
+
+namespace {
+// The sparse Cholesky of A_bb: Eigen's simplicial LDL^T or CHOLMOD's supernodal
+// LL^T (ImplicitOptions::linear_solver), behind one solve().
+class BulkSolver {
+ public:
+  void compute(const fem::SparseMatrix& A, bool cholmod) {
+    if (cholmod) {
+      chol_ = std::make_unique<Eigen::CholmodSupernodalLLT<fem::SparseMatrix>>();
+      chol_->compute(A);
+      ok_ = chol_->info() == Eigen::Success;
+    } else {
+      ldlt_ = std::make_unique<Eigen::SimplicialLDLT<fem::SparseMatrix>>();
+      ldlt_->compute(A);
+      ok_ = ldlt_->info() == Eigen::Success;
+    }
+  }
+  bool ok() const { return ok_; }
+  template <typename M>
+  Eigen::MatrixXd solve(const M& b) const {
+    return chol_ ? Eigen::MatrixXd(chol_->solve(b)) : Eigen::MatrixXd(ldlt_->solve(b));
+  }
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const {
+    return chol_ ? Eigen::VectorXd(chol_->solve(b)) : Eigen::VectorXd(ldlt_->solve(b));
+  }
+
+ private:
+  std::unique_ptr<Eigen::SimplicialLDLT<fem::SparseMatrix>> ldlt_;
+  std::unique_ptr<Eigen::CholmodSupernodalLLT<fem::SparseMatrix>> chol_;
+  bool ok_ = false;
+};
+}  // namespace
 
 struct ImplicitIntegrator::Factor {
   double d = 0;
   fem::SparseMatrix A, Abc;  // full iteration matrix; bulk-tangential coupling
-  Eigen::SimplicialLDLT<fem::SparseMatrix> Abb;
+  BulkSolver Abb;
   Eigen::MatrixXd S;  // condensed onto the tangential contact dofs
   Eigen::MatrixXd Gz;  // d f_z / d v_c times d: the normal forces are affine in v_c
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;  // of S - d J at the last Newton iterate
@@ -146,11 +182,11 @@ ImplicitIntegrator::Factor& ImplicitIntegrator::factor(double d) {
   std::vector<int> bmap(ndof, -1), cmap(ndof, -1);
   for (int i = 0; i < nb; ++i) bmap[bulk_[i]] = i;
   for (int i = 0; i < nc; ++i) cmap[tang_[i]] = i;
-  f->Abb.compute(detail::submatrix(f->A, bmap, nb, bmap, nb));
-  if (f->Abb.info() != Eigen::Success) throw std::runtime_error("implicit: A_bb is not positive definite");
+  f->Abb.compute(detail::submatrix(f->A, bmap, nb, bmap, nb), opt_.linear_solver == "cholmod");
+  if (!f->Abb.ok()) throw std::runtime_error("implicit: A_bb is not positive definite");
   f->Abc = detail::submatrix(f->A, bmap, nb, cmap, nc);
   const Eigen::MatrixXd Acc = Eigen::MatrixXd(detail::submatrix(f->A, cmap, nc, cmap, nc));
-  const Eigen::MatrixXd X = f->Abb.solve(Eigen::MatrixXd(f->Abc));
+  const Eigen::MatrixXd X = f->Abb.solve(Eigen::MatrixXd(f->Abc));  // the dominant cost
   f->S = Acc - Eigen::MatrixXd(f->Abc.transpose() * X);
   // Normal reactions f_z = (A_z. v - b0_z) / d of the closed contact nodes, with
   // v_b = A_bb^-1 (b_b - A_bc v_c): their v_c part is (A_zc - A_zb X) v_c / d.

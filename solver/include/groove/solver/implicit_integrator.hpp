@@ -27,6 +27,7 @@
 #include <Eigen/SparseCholesky>
 #include <map>
 #include <memory>
+#include <string>
 
 #include "groove/solver/block.hpp"
 #include "groove/solver/explicit_integrator.hpp"
@@ -44,6 +45,7 @@ struct ImplicitOptions {
   double dt_max = 0;      ///< 0: L 1e-4 / V
   double t_ramp = -1;     ///< plate acceleration time; < 0: eta_t / E1
   int cache = 48;         ///< factorizations kept (one per step size)
+  std::string linear_solver = "cholmod";  ///< A_bb: "cholmod" (supernodal) or "ldlt" (Eigen simplicial)
   void validate() const;
 };
 
