@@ -42,10 +42,7 @@ class SimulateCommand : public Command {
     reg_ = std::make_unique<ParamRegistry>(cmd);
     auto& r = *reg_;
     r.addConfigOption();
-    addLoading(r, loading_);
-    addDesign(r, design_);
-    addMaterial(r, material_);
-    addFriction(r, friction_);
+    addBlockParameters(r, loading_, design_, material_, friction_);
     r.add("mesh", "dx", &mesh_.dx, "cell size at the contact face and plate edge", "length");
     r.add("mesh", "grading", &mesh_.grading, "cell growth ratio away from contact and plate edge",
           "-");

@@ -21,10 +21,7 @@ class TheoryCommand : public Command {
     reg_ = std::make_unique<ParamRegistry>(cmd);
     auto& r = *reg_;
     r.addConfigOption();
-    addLoading(r, loading_);
-    addDesign(r, design_);
-    addMaterial(r, material_);
-    addFriction(r, friction_);
+    addBlockParameters(r, loading_, design_, material_, friction_);
     r.add("reduced", "alpha", &alpha_, "height fraction alpha of the slipping layer, 0 < alpha <= 1",
           "-");
     r.add("reduced", "s-tilde", &s_eval_,

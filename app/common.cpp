@@ -59,6 +59,13 @@ void addDesign(ParamRegistry& reg, DesignInput& d) {
   reg.add("design", "depth", &g.depth, "groove depth d, 0 <= d <= H", "length");
 }
 
+void addBlockParameters(ParamRegistry& reg, Loading& l, DesignInput& d, Material& m, Friction& f) {
+  addLoading(reg, l);
+  addDesign(reg, d);
+  addMaterial(reg, m);
+  addFriction(reg, f);
+}
+
 void requireWritable(const std::string& name, const std::string& path) {
   namespace fs = std::filesystem;
   require(name, !path.empty(), "must be a file path");

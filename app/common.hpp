@@ -26,6 +26,9 @@ void addMaterial(ParamRegistry& reg, Material& m);
 void addFriction(ParamRegistry& reg, Friction& f);
 void addLoading(ParamRegistry& reg, Loading& l);
 void addDesign(ParamRegistry& reg, DesignInput& d);
+/// The groups every physics subcommand takes, in --help order: loading, design,
+/// material, friction.
+void addBlockParameters(ParamRegistry& reg, Loading& l, DesignInput& d, Material& m, Friction& f);
 
 /// Throws ParameterError(name) unless `path` can be created (its directory
 /// exists and is writable). Creates nothing.

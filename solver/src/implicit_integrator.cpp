@@ -420,8 +420,12 @@ void ImplicitIntegrator::step() {
     const double dU = drive_.displacement(t_ + h) - drive_.displacement(t_);
     e_.plate_work += r * 0.5 * (FT_ + FT1) * dU;
     e_.pressure_work += r * block_.pressureForce().dot(s1.q - q_);
-    e_.viscous += r * 0.5 * h * (v_.dot(C_ * v_) + s1.v.dot(C_ * s1.v));
-    e_.friction += r * 0.5 * h * (frictionPower(v_, fz_) + frictionPower(s1.v, s1.fz));
+    // Trapezoid rule; the powers at t_n are the ones computed at the end of the last step.
+    const double visc1 = s1.v.dot(C_ * s1.v), fric1 = frictionPower(s1.v, s1.fz);
+    e_.viscous += r * 0.5 * h * (visc_power_ + visc1);
+    e_.friction += r * 0.5 * h * (fric_power_ + fric1);
+    visc_power_ = visc1;
+    fric_power_ = fric1;
     for (std::size_t i = 0; i < c.nodes.size(); ++i) {
       const int n = c.nodes[i];
       fz_[i] = s1.f_sub[3 * n + 2];

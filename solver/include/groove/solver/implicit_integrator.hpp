@@ -106,6 +106,7 @@ class ImplicitIntegrator : public Integrator {
   Eigen::MatrixX2d ft_;
   double FT_ = 0;
   Energies e_;
+  double visc_power_ = 0, fric_power_ = 0;  // v C v and friction power at t_n (v = 0 at start)
   ImplicitStats stats_;
   std::string diagnosis_;
 };
