@@ -47,12 +47,17 @@ class SimulateCommand : public Command {
     r.add("mesh", "grading", &mesh_.grading, "cell growth ratio away from contact and plate edge",
           "-");
     r.add("mesh", "dx-max", &mesh_.dx_max, "largest graded cell (0: no cap)", "length");
-    r.addFlag("mesh", "half", &mesh_.half, "solve the half model x in [0, W/2] (symmetric designs)");
+    r.addFlag("mesh", "full", &full_,
+              "solve the full block (default: the half model x in [0, W/2]; every design is "
+              "symmetric about x = W/2)");
     r.add("integrator", "integrator", &integrator_,
           "time integrator: implicit (TR-BDF2, adaptive) or explicit (the reference)");
     r.add("integrator", "tol", &implicit_.tol, "implicit: relative local-error tolerance", "-");
     r.add("integrator", "dt-initial", &implicit_.dt_initial, "implicit: first step", "time");
     r.add("integrator", "dt-max", &implicit_.dt_max, "implicit: largest step (0: L 1e-4 / V)", "time");
+    r.add("integrator", "rungs", &implicit_.rungs,
+          "implicit: step sizes on the ladder 2^(k/rungs) (one factorization per rung)");
+    r.add("integrator", "cache", &implicit_.cache, "implicit: factorizations kept in memory");
     r.add("integrator", "linear-solver", &implicit_.linear_solver,
           "implicit: sparse Cholesky of the bulk, ldlt (Eigen) or cholmod (supernodal)");
     r.add("integrator", "dt", &explicit_.dt, "explicit: fixed time step (0: the stable step)", "time");
@@ -77,6 +82,7 @@ class SimulateCommand : public Command {
   int run() override {
     // 1. Everything validated before any work.
     reg_->applyConfig();
+    mesh_.half = !full_;
     const GrooveDesign g = design_.resolve(*reg_);
     material_.validate();
     friction_.validate();
@@ -251,7 +257,8 @@ class SimulateCommand : public Command {
   ExplicitOptions explicit_;
   ImplicitOptions implicit_;
   SimulationOptions sim_;
-  std::string integrator_ = "explicit", out_, snapshots_;
+  bool full_ = false;
+  std::string integrator_ = "implicit", out_, snapshots_;
   int max_steps_ = 0;
   bool json_ = false, no_periodic_stop_ = false;
 };

@@ -8,6 +8,7 @@
 #include <Eigen/CholmodSupport>
 
 #include "groove/geometry/parameter.hpp"
+#include "groove/solver/schur_factor.hpp"
 #include "sparse_util.hpp"
 
 namespace groove {
@@ -18,6 +19,7 @@ void ImplicitOptions::validate() const {
   require("dt-min", dt_min, positive());
   require("dt-max", dt_max, nonNegative());
   require("cache", cache >= 1, "must be >= 1");
+  require("rungs", rungs >= 1 && rungs <= 16, "must be in [1, 16]");
   require("linear-solver", linear_solver == "ldlt" || linear_solver == "cholmod",
           "must be 'ldlt' (Eigen simplicial) or 'cholmod' (supernodal)");
 }
@@ -57,9 +59,22 @@ class BulkSolver {
 struct ImplicitIntegrator::Factor {
   double d = 0;
   fem::SparseMatrix A, Abc;  // full iteration matrix; bulk-tangential coupling
-  BulkSolver Abb;
+  BulkSolver Abb;            // "ldlt": A_bb alone, S by solves with every column of A_bc
+  detail::SchurFactor schur;  // "cholmod": [b, c, z] with the face last, S read off the factor
+  bool use_schur = false;
+  std::vector<int> zrow;      // contact nodes whose u_z trails the factorization (closed)
+  Eigen::VectorXd solveB(const Eigen::VectorXd& r) const {
+    return use_schur ? schur.solveLeading(r) : Abb.solve(r);
+  }
+  // v_b for given v_c (closed contact: v_z known, already in the right-hand side).
+  Eigen::VectorXd expand(const Eigen::VectorXd& y, const Eigen::VectorXd& vc) const {
+    Eigen::VectorXd vt = Eigen::VectorXd::Zero(vc.size() + Eigen::Index(zrow.size()));
+    vt.head(vc.size()) = vc;
+    return schur.expand(y, vt);
+  }
   Eigen::MatrixXd S;  // condensed onto the tangential contact dofs
   Eigen::MatrixXd Gz;  // d f_z / d v_c times d: the normal forces are affine in v_c
+  Eigen::MatrixXd Gzt;  // Gz row of each tangential dof's node
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;  // of S - d J at the last Newton iterate
   bool lu_valid = false;
   long used = 0;
@@ -149,17 +164,21 @@ void ImplicitIntegrator::classify() {
     else if (kind[d] == 'b') { where_[d] = int(bulk_.size()); bulk_.push_back(d); }
     else { where_[d] = -1 - int(tang_.size()); tang_.push_back(d); tang_node_.push_back(node_of_dof[d]); }
   }
-  cache_.clear();
 }
 
 double ImplicitIntegrator::quantize(double h) const {
-  // Step sizes on the ladder h_ref 2^(k/4), so that factorizations can be reused.
-  const double k = std::floor(4.0 * std::log2(h / h_ref_) + 1e-9);
-  return h_ref_ * std::exp2(k / 4.0);
+  // Step sizes on the ladder h_ref 2^(k/rungs), so that factorizations can be reused.
+  const double r = opt_.rungs;
+  const double k = std::floor(r * std::log2(h / h_ref_) + 1e-9);
+  return h_ref_ * std::exp2(k / r);
 }
 
 ImplicitIntegrator::Factor& ImplicitIntegrator::factor(double d) {
-  const int key = static_cast<int>(std::lround(4.0 * std::log2(d / (trbdf2::d_over_h * h_ref_))));
+  // Keyed by the open contact nodes too: the same nodes open and close again in
+  // every bulk slip, and their factorizations are worth keeping.
+  const std::pair<std::string, int> key{
+      std::string(open_.begin(), open_.end()),
+      static_cast<int>(std::lround(opt_.rungs * std::log2(d / (trbdf2::d_over_h * h_ref_))))};
   auto it = cache_.find(key);
   if (it != cache_.end()) {
     it->second->used = ++use_clock_;
@@ -182,21 +201,44 @@ ImplicitIntegrator::Factor& ImplicitIntegrator::factor(double d) {
   std::vector<int> bmap(ndof, -1), cmap(ndof, -1);
   for (int i = 0; i < nb; ++i) bmap[bulk_[i]] = i;
   for (int i = 0; i < nc; ++i) cmap[tang_[i]] = i;
-  f->Abb.compute(detail::submatrix(f->A, bmap, nb, bmap, nb), opt_.linear_solver == "cholmod");
-  if (!f->Abb.ok()) throw std::runtime_error("implicit: A_bb is not positive definite");
   f->Abc = detail::submatrix(f->A, bmap, nb, cmap, nc);
-  const Eigen::MatrixXd Acc = Eigen::MatrixXd(detail::submatrix(f->A, cmap, nc, cmap, nc));
-  const Eigen::MatrixXd X = f->Abb.solve(Eigen::MatrixXd(f->Abc));  // the dominant cost
-  f->S = Acc - Eigen::MatrixXd(f->Abc.transpose() * X);
-  // Normal reactions f_z = (A_z. v - b0_z) / d of the closed contact nodes, with
-  // v_b = A_bb^-1 (b_b - A_bc v_c): their v_c part is (A_zc - A_zb X) v_c / d.
   const auto& cn = block_.contact().nodes;
-  std::vector<int> zmap(ndof, -1);
-  for (std::size_t i = 0; i < cn.size(); ++i)
-    if (!open_[i]) zmap[3 * cn[i] + 2] = int(i);
   const int nz = int(cn.size());
-  f->Gz = Eigen::MatrixXd(detail::submatrix(f->A, zmap, nz, cmap, nc)) -
-          Eigen::MatrixXd(detail::submatrix(f->A, zmap, nz, bmap, nb)) * X;
+  if (opt_.linear_solver == "cholmod") {
+    // One factorization of [b, c, z_closed]: the Schur complement of b gives S
+    // (the c block) and Gz (the z-c block) at once.
+    std::vector<int> tmap(ndof, -1);
+    auto& zrow = f->zrow;
+    for (int i = 0; i < nb; ++i) tmap[bulk_[i]] = i;
+    for (int i = 0; i < nc; ++i) tmap[tang_[i]] = nb + i;
+    int nt = nc;
+    for (int i = 0; i < nz; ++i)
+      if (!open_[i]) { tmap[3 * cn[i] + 2] = nb + nt++; zrow.push_back(i); }
+    const int n = nb + nt;
+    f->use_schur = true;
+    if (!f->schur.compute(detail::submatrix(f->A, tmap, n, tmap, n), nb))
+      throw std::runtime_error("implicit: the iteration matrix is not positive definite");
+    const Eigen::MatrixXd& Sf = f->schur.schur();
+    f->S = Sf.topLeftCorner(nc, nc);
+    f->Gz = Eigen::MatrixXd::Zero(nz, nc);
+    for (std::size_t k = 0; k < zrow.size(); ++k) f->Gz.row(zrow[k]) = Sf.block(nc + k, 0, 1, nc);
+  } else {
+    f->Abb.compute(detail::submatrix(f->A, bmap, nb, bmap, nb), false);
+    if (!f->Abb.ok()) throw std::runtime_error("implicit: A_bb is not positive definite");
+    const Eigen::MatrixXd Acc = Eigen::MatrixXd(detail::submatrix(f->A, cmap, nc, cmap, nc));
+    const Eigen::MatrixXd X = f->Abb.solve(Eigen::MatrixXd(f->Abc));  // the dominant cost
+    f->S = Acc - Eigen::MatrixXd(f->Abc.transpose() * X);
+    // Normal reactions f_z = (A_z. v - b0_z) / d of the closed contact nodes, with
+    // v_b = A_bb^-1 (b_b - A_bc v_c): their v_c part is (A_zc - A_zb X) v_c / d.
+    std::vector<int> zmap(ndof, -1);
+    for (int i = 0; i < nz; ++i)
+      if (!open_[i]) zmap[3 * cn[i] + 2] = i;
+    f->Gz = Eigen::MatrixXd(detail::submatrix(f->A, zmap, nz, cmap, nc)) -
+            Eigen::MatrixXd(detail::submatrix(f->A, zmap, nz, bmap, nb)) * X;
+  }
+  // Gz expanded to one row per tangential dof, for the Newton Jacobian.
+  f->Gzt.resize(nc, nc);
+  for (int a = 0; a < nc; ++a) f->Gzt.row(a) = f->Gz.row(tang_node_[a]);
   f->used = ++use_clock_;
   ++stats_.factorizations;
   stats_.t_factor += now() - t0;
@@ -222,13 +264,33 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
   Eigen::VectorXd bb(nb), bc(nc);
   for (int i = 0; i < nb; ++i) bb[i] = bfull[bulk_[i]];
   for (int i = 0; i < nc; ++i) bc[i] = bfull[tang_[i]];
-  const Eigen::VectorXd y = F.Abb.solve(bb);
-  const Eigen::VectorXd g = bc - F.Abc.transpose() * y;
+  const int nn = int(c.nodes.size());
+  // The condensed right-hand side g, and the normal forces as an affine function
+  // of v_c: fz = fz0 + Gz v_c / d (closed nodes).
+  Eigen::VectorXd g, y, fz0 = Eigen::VectorXd::Zero(nn);
+  if (F.use_schur) {
+    const int nzc = int(F.zrow.size());
+    Eigen::VectorXd r(nb + nc + nzc);
+    r << bb, bc, Eigen::VectorXd::Zero(nzc);
+    for (int k = 0; k < nzc; ++k) r[nb + nc + k] = bfull[3 * c.nodes[F.zrow[k]] + 2];
+    const Eigen::VectorXd gt = F.schur.condense(r, y);  // y: the forward solve, for expand()
+    g = gt.head(nc);
+    for (int k = 0; k < nzc; ++k) fz0[F.zrow[k]] = -gt[nc + k] / d;
+  } else {
+    y = F.solveB(bb);
+    g = bc - F.Abc.transpose() * y;
+    Eigen::VectorXd w = vk;
+    for (int i = 0; i < nb; ++i) w[bulk_[i]] = y[i];
+    const Eigen::VectorXd Aw = F.A * w;
+    for (int i = 0; i < nn; ++i) {
+      const int z = 3 * c.nodes[i] + 2;
+      if (!open_[i]) fz0[i] = (Aw[z] - bfull_raw[z]) / d;
+    }
+  }
 
   // Semismooth Newton on H(v_c) = S v_c - d F(v_c) - g.
   Eigen::VectorXd vc(nc);
   for (int i = 0; i < nc; ++i) vc[i] = out.v[tang_[i]];
-  const int nn = int(c.nodes.size());
   auto nodeVelocity = [&](const Eigen::VectorXd& x, int i) {
     const int n = c.nodes[i];
     Eigen::Vector2d w;
@@ -238,17 +300,6 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
     }
     return w;
   };
-  // Normal forces as an affine function of v_c: fz = fz0 + Gz v_c / d (closed nodes).
-  Eigen::VectorXd fz0 = Eigen::VectorXd::Zero(nn);
-  {
-    Eigen::VectorXd w = vk;
-    for (int i = 0; i < nb; ++i) w[bulk_[i]] = y[i];
-    const Eigen::VectorXd Aw = F.A * w;
-    for (int i = 0; i < nn; ++i) {
-      const int z = 3 * c.nodes[i] + 2;
-      if (!open_[i]) fz0[i] = (Aw[z] - bfull_raw[z]) / d;
-    }
-  }
   Eigen::VectorXd fzu(nn);
   auto normalForces = [&](const Eigen::VectorXd& x) {
     fzu = fz0 + F.Gz * x / d;
@@ -257,40 +308,52 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
   };
   std::vector<int> tslot(2 * nn, -1);  // (node, k) -> tangential index
   for (int i = 0; i < nc; ++i) tslot[2 * tang_node_[i] + (tang_[i] % 3)] = i;
-  auto residual = [&](const Eigen::VectorXd& x, Eigen::VectorXd& H, Eigen::MatrixXd* J,
-                      std::vector<char>* branches) {
+  // The Jacobian's friction part, kept from the last residual evaluation and
+  // assembled only when the LU is refreshed: dF_i/dv_i per node and F_i/f_z per
+  // tangential dof (F is proportional to f_z, which depends on every v_c through Gz).
+  struct Linearization {
+    std::vector<Eigen::Matrix2d> J;
+    Eigen::VectorXd w;
+  };
+  auto residual = [&](const Eigen::VectorXd& x, Eigen::VectorXd& H, Linearization& lin) {
     normalForces(x);
-    H = F.S * x - g;
-    if (J) *J = F.S;
-    if (branches) branches->assign(nn, 0);
+    H.noalias() = F.S * x;
+    H -= g;
+    lin.J.resize(nn);
+    lin.w.setZero(nc);
     for (int i = 0; i < nn; ++i) {
       Eigen::Vector2d Fi;
-      Eigen::Matrix2d Ji;
       const Eigen::Vector2d w = nodeVelocity(x, i);
       const double fz = std::max(fzu[i], 0.0);
-      friction(law, fz, w, Fi, Ji);
-      if (branches) (*branches)[i] = char(law.branch(w.norm()));
+      friction(law, fz, w, Fi, lin.J[i]);
       for (int k = 0; k < 2; ++k) {
         const int a = tslot[2 * i + k];
         if (a < 0) continue;
         H[a] -= d * Fi[k];
-        if (!J) continue;
-        for (int l = 0; l < 2; ++l)
-          if (tslot[2 * i + l] >= 0) (*J)(a, tslot[2 * i + l]) -= d * Ji(k, l);
-        // F is proportional to f_z, which depends on every v_c through Gz.
-        if (fz > 0) J->row(a) -= (Fi[k] / fz) * F.Gz.row(i);
+        if (fz > 0) lin.w[a] = Fi[k] / fz;
       }
     }
     return H.squaredNorm();
   };
+  auto jacobian = [&](const Linearization& lin, Eigen::MatrixXd& J) {
+    J = F.S;
+    J.noalias() -= lin.w.asDiagonal() * F.Gzt;
+    for (int i = 0; i < nn; ++i)
+      for (int k = 0; k < 2; ++k) {
+        const int a = tslot[2 * i + k];
+        if (a < 0) continue;
+        for (int l = 0; l < 2; ++l)
+          if (tslot[2 * i + l] >= 0) J(a, tslot[2 * i + l]) -= d * lin.J[i](k, l);
+      }
+  };
   Eigen::VectorXd H, Ht, vt;
   Eigen::MatrixXd J;
-  std::vector<char> br;
+  Linearization lin, lint;
   const double V = block_.loading().V;
   {
     ++stats_.stages;
     const double tn = now();
-    double phi = residual(vc, H, &J, &br);
+    double phi = residual(vc, H, lin);
     bool converged = false;
     // Chord iterations on a cached LU of S - d J, refreshed when it stops
     // paying: a line search that fails, or a residual reduction worse than 0.3.
@@ -301,6 +364,7 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
       ++stats_.newton_iterations;
       if (!F.lu_valid) {
         const double t0 = now();
+        jacobian(lin, J);
         F.lu.compute(J);
         stats_.t_lu += now() - t0;
         F.lu_valid = true;
@@ -313,7 +377,7 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
       bool descent = false;
       for (int ls = 0; ls < 30; ++ls) {
         vt = vc + step * dv;
-        phit = residual(vt, Ht, nullptr, nullptr);
+        phit = residual(vt, Ht, lint);
         if (phit <= (1.0 - 1e-4 * step) * phi || phit == 0.0) { descent = true; break; }
         step *= 0.5;
       }
@@ -325,14 +389,16 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
       const double scale = V + vc.cwiseAbs().maxCoeff();
       converged = (step == 1.0 && dv.cwiseAbs().maxCoeff() <= 1e-11 * scale) || phit == 0.0;
       if (!converged && phit > 0.09 * phi) F.lu_valid = false;  // slow: refresh the LU
-      vc = vt;
-      phi = residual(vc, H, &J, &br);
+      vc.swap(vt);
+      H.swap(Ht);
+      std::swap(lin, lint);
+      phi = phit;
       fresh = false;
     }
     stats_.t_newton += now() - tn;
     if (!converged) return false;
     // The normal forces this velocity implies; repeat until they agree.
-    const Eigen::VectorXd vb = F.Abb.solve(bb - F.Abc * vc);
+    const Eigen::VectorXd vb = F.use_schur ? F.expand(y, vc) : F.solveB(bb - F.Abc * vc);
     out.v = vk;
     for (int i = 0; i < nb; ++i) out.v[bulk_[i]] = vb[i];
     for (int i = 0; i < nc; ++i) out.v[tang_[i]] = vc[i];
@@ -360,8 +426,16 @@ double ImplicitIntegrator::errorNorm(double h, double d, const Stage& s0, const 
   Eigen::VectorXd rb(nb), rc(nc);
   for (int i = 0; i < nb; ++i) rb[i] = rhs[bulk_[i]];
   for (int i = 0; i < nc; ++i) rc[i] = rhs[tang_[i]];
-  const Eigen::VectorXd ec = F.lu.solve(rc - F.Abc.transpose() * F.Abb.solve(rb));
-  const Eigen::VectorXd eb = F.Abb.solve(rb - F.Abc * ec);
+  Eigen::VectorXd ec, eb;
+  if (F.use_schur) {  // the error's z components are zero: the contact holds
+    Eigen::VectorXd r = Eigen::VectorXd::Zero(nb + nc + Eigen::Index(F.zrow.size())), y;
+    r << rb, rc, Eigen::VectorXd::Zero(Eigen::Index(F.zrow.size()));
+    ec = F.lu.solve(F.schur.condense(r, y).head(nc));
+    eb = F.expand(y, ec);
+  } else {
+    ec = F.lu.solve(rc - F.Abc.transpose() * F.solveB(rb));
+    eb = F.solveB(rb - F.Abc * ec);
+  }
   const auto& ld = block_.loading();
   const auto& mat = block_.bulk().material();
   const double atol_v = opt_.tol * ld.V, atol_q = opt_.tol * ld.V * mat.etaT() / mat.E1();
@@ -463,7 +537,7 @@ void ImplicitIntegrator::step() {
     t_ += h;
     h_last_ = h;
     ++stats_.accepted;
-    // Grow by at least two rungs or not at all: every new rung is a factorization.
+    // Grow by at least a factor 1.4 or not at all: every new rung is a factorization.
     const double proposal = quantize(std::min(ctl_.accept(h, err), opt_.dt_max));
     h_ = proposal > h && proposal < 1.4 * h ? h : proposal;
     return;

@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # Explicit reference against implicit TR-BDF2 on the same mesh, one after the
 # other on the same machine: wall time, steps, mu_M, S_c, and their ratios.
+# One thread each (OMP_NUM_THREADS=1) unless the caller sets it.
 #   studies/fem/compare_integrators.sh [dx] [extra simulate flags...]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 dx=${1:-0.25}; shift || true
-out=${OUT:-out/compare}; mkdir -p "$out"
+out=${OUT:-out/compare/$dx}; mkdir -p "$out"
+export OMP_NUM_THREADS=${OMP_NUM_THREADS:-1}
 for integ in explicit implicit; do
   ./build/app/groove simulate --integrator "$integ" --phi 0 --dx "$dx" --u-max 0.06 --cycles 6 \
     --out "$out/$integ.h5" --json "$@" > "$out/$integ.json"

@@ -213,8 +213,8 @@ INSTANTIATE_TEST_SUITE_P(
 // tetrahedra and snapshots; bad input is refused before any work; a diverging
 // run says which quantity diverged and still leaves a valid run file.
 TEST_F(Cli, SimulateShortRunWritesRunFileAndXdmf) {
-  const Result r = run("simulate --phi 0 --L 1 --dx 0.25 --max-steps 300 --snapshot-u 0,1e-9 "
-                       "--out run.h5 --json");
+  const Result r = run("simulate --integrator explicit --full --phi 0 --L 1 --dx 0.25 "
+                       "--max-steps 300 --snapshot-u 0,1e-9 --out run.h5 --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["steps"].get<long>(), 300);
@@ -230,7 +230,8 @@ TEST_F(Cli, SimulateShortRunWritesRunFileAndXdmf) {
 }
 
 TEST_F(Cli, SimulateDivergenceIsDiagnosedAndTheRunFileStaysValid) {
-  const Result r = run("simulate --phi 0 --L 1 --dx 0.25 --dt 0.05 --max-steps 100000 --out d.h5");
+  const Result r = run("simulate --integrator explicit --phi 0 --L 1 --dx 0.25 --dt 0.05 "
+                       "--max-steps 100000 --out d.h5");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("diverged"), std::string::npos) << r.err;
   EXPECT_NO_THROW(groove::checkRunFile((dir_ / "d.h5").string(), "run"));

@@ -7,7 +7,7 @@
 // + f_contact, for the stage velocity v. The plate, symmetry and closed-contact
 // normal dofs are known velocities; the iteration matrix A = M + d C + d^2 K is
 // constant for a given d, so it is factorized once per step size (step sizes are
-// quantized to a ladder 2^(k/4) and the factorizations cached) and condensed
+// quantized to a ladder 2^(k/rungs) and the factorizations cached) and condensed
 // onto the tangential contact dofs: S = A_cc - A_cb A_bb^-1 A_bc (dense, small).
 // The friction is solved there by a semismooth (chord) Newton with a line
 // search on a cached dense LU of S - d J, refreshed when convergence slows; the
@@ -18,8 +18,8 @@
 // enters the Newton Jacobian (lagging them one step made the friction jump at
 // every step boundary, and the error control then held dt near 0.01). A node
 // whose normal force turns negative opens (its u_z joins the free dofs) and
-// closes again when it comes back to z = 0; each switch rebuilds the
-// factorizations (rare: corner nodes). The static branch of the friction uses
+// closes again when it comes back to z = 0; the factorizations are cached by
+// the set of open nodes and the step size. The static branch of the friction uses
 // the slope mu(v_e+)/v_e, which closes the 4e-4 jump of the paper's law at v_e
 // (a node whose balance fell into that gap had no root at any step size).
 #include <Eigen/Core>
@@ -45,6 +45,7 @@ struct ImplicitOptions {
   double dt_max = 0;      ///< 0: L 1e-4 / V
   double t_ramp = -1;     ///< plate acceleration time; < 0: eta_t / E1
   int cache = 48;         ///< factorizations kept (one per step size)
+  int rungs = 2;          ///< step-size ladder 2^(k/rungs): rungs per doubling
   std::string linear_solver = "cholmod";  ///< A_bb: "cholmod" (supernodal) or "ldlt" (Eigen simplicial)
   void validate() const;
 };
@@ -98,7 +99,7 @@ class ImplicitIntegrator : public Integrator {
   std::vector<int> where_;                 // dof -> index in bulk_ (>= 0) or -1 - index in tang_
   std::vector<int> tang_node_;             // tangential dof -> contact node index
   std::vector<char> open_;                 // per contact node
-  std::map<int, std::unique_ptr<Factor>> cache_;  // by quantized step index
+  std::map<std::pair<std::string, int>, std::unique_ptr<Factor>> cache_;  // by open set, step index
   long use_clock_ = 0;
   StepController ctl_;
   double t_ = 0, h_ = 0, h_last_ = 0, h_ref_ = 0;

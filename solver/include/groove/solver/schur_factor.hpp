@@ -1,0 +1,47 @@
+#pragma once
+// SchurFactor (internal): one sparse Cholesky factorization of a symmetric
+// positive definite matrix A = [A_bb A_bt; A_tb A_tt] whose trailing dofs t
+// (the contact face) are ordered last, which gives at once
+//   * the Schur complement S = A_tt - A_tb A_bb^-1 A_bt = L_tt L_tt^T, read off
+//     the trailing block of the factor (no solves with many right-hand sides), and
+//   * the condensed right-hand side g_t = r_t - A_tb A_bb^-1 r_b = L_tt y_t from
+//     the forward solve L y = r alone, and
+//   * the leading unknowns for given trailing ones, x_b = A_bb^-1 (r_b - A_bt x_t),
+//     from the back solve L^T [x_b; .] = [y_b; L_tt^T x_t].
+// A stage of the implicit integrator (condense, a small dense Newton, expand)
+// then costs one forward and one back solve.
+// The leading block is ordered by AMD; CHOLMOD (supernodal, BLAS) factorizes.
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+namespace groove::detail {
+
+class SchurFactor {
+ public:
+  SchurFactor();
+  ~SchurFactor();
+  SchurFactor(const SchurFactor&) = delete;
+  SchurFactor& operator=(const SchurFactor&) = delete;
+
+  /// A (full or lower storage, symmetric) over the dofs [b..., t...]: the first
+  /// nb are the leading block. Returns false when A is not positive definite.
+  bool compute(const Eigen::SparseMatrix<double>& A, int nb);
+
+  const Eigen::MatrixXd& schur() const { return S_; }    ///< nt x nt
+
+  /// r over [b, t] -> g_t = r_t - A_tb A_bb^-1 r_b; y keeps the forward solve for expand().
+  Eigen::VectorXd condense(const Eigen::VectorXd& r, Eigen::VectorXd& y) const;
+  /// x_b = A_bb^-1 (r_b - A_bt x_t), with y from condense() of the same r.
+  Eigen::VectorXd expand(const Eigen::VectorXd& y, const Eigen::VectorXd& xt) const;
+  Eigen::VectorXd solveLeading(const Eigen::VectorXd& r) const;  ///< A_bb^-1 r
+  long factorNonZeros() const;
+  int leading() const { return nb_; }
+
+ private:
+  struct Impl;
+  Impl* impl_;
+  int nb_ = 0, n_ = 0;
+  Eigen::MatrixXd S_, Ltt_;
+};
+
+}  // namespace groove::detail

@@ -1,0 +1,75 @@
+// SchurFactor against dense linear algebra on an SPD matrix with the structure
+// of an FEM iteration matrix (a 3D grid Laplacian plus a mass shift).
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <Eigen/SparseCore>
+
+#include "groove/solver/schur_factor.hpp"
+
+using groove::detail::SchurFactor;
+
+namespace {
+Eigen::SparseMatrix<double> gridMatrix(int n1, int n2, int n3) {
+  const int n = n1 * n2 * n3;
+  auto id = [&](int i, int j, int k) { return (k * n2 + j) * n1 + i; };
+  std::vector<Eigen::Triplet<double>> t;
+  for (int k = 0; k < n3; ++k)
+    for (int j = 0; j < n2; ++j)
+      for (int i = 0; i < n1; ++i) {
+        const int a = id(i, j, k);
+        t.emplace_back(a, a, 6.1 + 0.01 * (a % 7));
+        if (i + 1 < n1) { t.emplace_back(a, id(i + 1, j, k), -1); t.emplace_back(id(i + 1, j, k), a, -1); }
+        if (j + 1 < n2) { t.emplace_back(a, id(i, j + 1, k), -1); t.emplace_back(id(i, j + 1, k), a, -1); }
+        if (k + 1 < n3) { t.emplace_back(a, id(i, j, k + 1), -1); t.emplace_back(id(i, j, k + 1), a, -1); }
+      }
+  Eigen::SparseMatrix<double> A(n, n);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+}  // namespace
+
+TEST(SchurFactor, MatchesDenseSchurComplementAndSolves) {
+  // The bottom layer k = 0 is the trailing block, as the contact face is.
+  const int n1 = 9, n2 = 7, n3 = 6, nt = n1 * n2, n = n1 * n2 * n3, nb = n - nt;
+  // Reorder so that the face comes last: grid index a -> (a + nt) mod n.
+  const Eigen::SparseMatrix<double> G = gridMatrix(n1, n2, n3);
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> P(n);
+  for (int a = 0; a < n; ++a) P.indices()[a] = (a + nb) % n;
+  Eigen::SparseMatrix<double> A;
+  A = G.twistedBy(P);
+  const Eigen::MatrixXd D(A);
+  const Eigen::MatrixXd Abb = D.topLeftCorner(nb, nb), Abt = D.topRightCorner(nb, nt);
+  const Eigen::MatrixXd S_ref = D.bottomRightCorner(nt, nt) - Abt.transpose() * Abb.llt().solve(Abt);
+
+  SchurFactor sf;
+  ASSERT_TRUE(sf.compute(A, nb));
+  EXPECT_LT((sf.schur() - S_ref).norm(), 1e-12 * S_ref.norm());
+
+  const Eigen::VectorXd r = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0).array().sin();
+  const Eigen::VectorXd rb = r.head(nb), rt = r.tail(nt);
+  Eigen::VectorXd y;
+  const Eigen::VectorXd g = sf.condense(r, y);
+  const Eigen::VectorXd g_ref = rt - Abt.transpose() * Abb.llt().solve(rb);
+  EXPECT_LT((g - g_ref).norm(), 1e-12 * g_ref.norm());
+
+  const Eigen::VectorXd xt = Eigen::VectorXd::LinSpaced(nt, 0.5, -0.3);
+  const Eigen::VectorXd xb = sf.expand(y, xt);
+  const Eigen::VectorXd xb_ref = Abb.llt().solve(rb - Abt * xt);
+  EXPECT_LT((xb - xb_ref).norm(), 1e-12 * xb_ref.norm());
+
+  const Eigen::VectorXd s = sf.solveLeading(rb), s_ref = Abb.llt().solve(rb);
+  EXPECT_LT((s - s_ref).norm(), 1e-12 * s_ref.norm());
+  // The full system solved through the Schur complement equals the dense solve.
+  const Eigen::VectorXd x_t = sf.schur().llt().solve(g);
+  Eigen::VectorXd x(n);
+  x << sf.expand(y, x_t), x_t;
+  EXPECT_LT((D * x - r).norm(), 1e-11 * r.norm());
+}
+
+TEST(SchurFactor, RefusesAnIndefiniteMatrix) {
+  Eigen::SparseMatrix<double> A = gridMatrix(4, 4, 3);
+  A.coeffRef(5, 5) = -10;
+  SchurFactor sf;
+  EXPECT_FALSE(sf.compute(A, 32));
+}
