@@ -2,6 +2,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
+#include <tuple>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -71,6 +73,12 @@ class SimulateCommand : public Command {
     r.add("run", "periodic-tol", &sim_.analysis.periodic_tol,
           "relative spread of successive mu_M peaks that counts as periodic", "-");
     r.addFlag("run", "no-periodic-stop", &no_periodic_stop_, "run on once periodic");
+    r.addFlag("error", "error-estimate", &error_estimate_,
+              "run a second mesh (dx times error-ratio, or divided by it where the pillars need "
+              "it) and report mu_M and S_c with their estimated discretisation error");
+    r.add("error", "error-ratio", &error_ratio_, "mesh ratio of the second run (> 1)", "-");
+    r.add("error", "error-order", &error_order_,
+          "convergence order p assumed by the estimate |mu_h - mu_rh| / (r^p - 1)", "-");
     r.add("output", "out", &out_, "HDF5 run file (an .xdmf for ParaView is written beside it)");
     r.add("output", "snapshot-u", &snapshots_,
           "field snapshots at these plate displacements U [length], comma separated");
@@ -79,8 +87,15 @@ class SimulateCommand : public Command {
     r.addFlag("output", "json", &json_, "print one JSON summary object on stdout");
   }
 
-  int run() override {
-    // 1. Everything validated before any work.
+  void setQuiet(bool q) override { quiet_ = q; }
+
+  AttributeMap resolve() override {
+    if (!resolved_) validateAll();
+    resolved_ = true;
+    return parameterAttributes(*reg_);
+  }
+
+  void validateAll() {
     reg_->applyConfig();
     mesh_.half = !full_;
     const GrooveDesign g = design_.resolve(*reg_);
@@ -105,11 +120,44 @@ class SimulateCommand : public Command {
     sim_.analysis.v_rapid = 5.0 * loading_.V;
     sim_.analysis.validate();
     if (!out_.empty()) requireWritable("out", out_);
+    require("error-ratio", error_ratio_, Range{1.0, 4.0, false, true});
+    require("error-order", error_order_, Range{0.25, 4.0, true, true});
+    if (error_estimate_) {
+      require("error-estimate", sim_.stop_when_periodic || sim_.cycles > 0,
+              "needs bulk slips to compare: the periodic stop or cycles");
+      second_ = mesh_;
+      second_.dx = mesh_.dx * error_ratio_;
+      try {
+        validate(g, second_);
+        require("error-ratio", second_.dx <= g.H / 2, "coarse mesh too coarse");
+      } catch (const ParameterError&) {
+        second_.dx = mesh_.dx / error_ratio_;  // the pillars need the finer one
+        validate(g, second_);
+      }
+    }
+  }
+
+  // The second mesh of --error-estimate: the same run, nothing written.
+  std::pair<double, double> secondMesh(const GrooveDesign& g) const {
+    const BlockModel block(generateMesh(g, second_), g, material_, friction_, loading_);
+    const RelaxationResult relaxed = relax(block);
+    std::unique_ptr<Integrator> in;
+    if (integrator_ == "explicit") in = std::make_unique<ExplicitIntegrator>(block, relaxed, explicit_);
+    else in = std::make_unique<ImplicitIntegrator>(block, relaxed, implicit_);
+    StickSlipAnalysis a(sim_.analysis);
+    runStickSlip(block, *in, sim_, a, nullptr, [](const Sample&, const StickSlipAnalysis&, long) {});
+    return {a.muM().value_or(NAN), a.Sc().value_or(NAN)};
+  }
+
+  int run() override {
+    // 1. Everything validated before any work.
+    resolve();
+    const GrooveDesign g = design_.resolve(*reg_);
 
     // 2. Mesh, model, relaxation.
-    const bool tty = isatty(STDERR_FILENO);
+    const bool tty = isatty(STDERR_FILENO) && !quiet_;
     auto say = [&](const std::string& s) {
-      if (!json_ || tty) std::fprintf(stderr, "%s\n", s.c_str());
+      if (!quiet_ && (!json_ || tty)) std::fprintf(stderr, "%s\n", s.c_str());
     };
     const BlockModel block(generateMesh(g, mesh_), g, material_, friction_, loading_);
     say("mesh: " + std::to_string(block.mesh().numNodes()) + " nodes, " +
@@ -164,9 +212,29 @@ class SimulateCommand : public Command {
     const SimulationResult res = runStickSlip(block, in, sim_, analysis, out_.empty() ? nullptr : &runfile, progress);
     if (tty) std::fprintf(stderr, "\n");
 
-    // 4. Report.
+    // 4. The error estimate from the second mesh (Richardson with order p).
+    double mu_err = NAN, sc_err = NAN, mu2 = NAN, sc2 = NAN;
+    if (error_estimate_ && !res.diverged) {
+      say("error estimate: the same run at dx = " + std::to_string(second_.dx));
+      std::tie(mu2, sc2) = secondMesh(g);
+      const double rp = std::pow(error_ratio_, error_order_);
+      // The error of this run's value: /(r^p - 1) when the second mesh is the
+      // coarser, r^p/(r^p - 1) when it is the finer.
+      const double f = second_.dx > mesh_.dx ? 1.0 / (rp - 1.0) : rp / (rp - 1.0);
+      if (analysis.muM()) mu_err = f * std::abs(*analysis.muM() - mu2);
+      if (analysis.Sc()) sc_err = f * std::abs(*analysis.Sc() - sc2);
+    }
+
+    // 5. Report.
     const Energies e = in.energies();
     nlohmann::json j;
+    auto orNull = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+    if (error_estimate_) {
+      j["mu_M_error"] = orNull(mu_err);
+      j["S_c_error"] = orNull(sc_err);
+      j["error_estimate"] = {{"dx", mesh_.dx}, {"dx_second", second_.dx}, {"mu_M_second", orNull(mu2)},
+                             {"S_c_second", orNull(sc2)}, {"order", error_order_}};
+    }
     j["stop_reason"] = res.stop_reason;
     j["finished"] = res.finished;
     j["diverged"] = res.diverged;
@@ -225,6 +293,12 @@ class SimulateCommand : public Command {
                          {"work_contact", e.contact_work},
                          {"dt", dt_report},
                          {"relaxation_FT_FN", relaxed.plate_force / block.normalForce()}};
+      if (error_estimate_) {
+        runfile.summary["mu_M_error"] = mu_err;
+        runfile.summary["S_c_error"] = sc_err;
+        runfile.summary["dx_second"] = second_.dx;
+        runfile.summary["mu_M_second"] = mu2;
+      }
       RowMatrix nodes = block.mesh().nodes;
       IndexMatrix cells = block.mesh().tets.cast<long long>();
       runfile.setMesh(nodes, cells, "Tetrahedron");
@@ -232,13 +306,16 @@ class SimulateCommand : public Command {
       j["out"] = out_;
     }
     if (json_) std::cout << j.dump(2) << "\n";
-    else {
+    else if (!quiet_) {
       std::printf("%s after %ld steps, %.1f s: cycles %d, periodic %s, mu_M %s, S_c %s\n",
                   res.stop_reason.c_str(), res.steps, res.wall_s, analysis.cycles(),
                   analysis.periodic() ? "yes" : "no", j["mu_M"].dump().c_str(), j["S_c"].dump().c_str());
       for (const auto& ev : analysis.events())
         std::printf("  bulk slip at U/L = %.4e: mu_peak %.5f, S_c %.4f\n", ev.U / g.L, ev.mu_peak, ev.S_c);
       std::printf("  energy balance residual %.2e of the plate work\n", e.relativeResidual());
+      if (error_estimate_)
+        std::printf("  mu_M = %s +- %.2g (discretisation, from dx = %.4g and %.4g, order %.2g)\n",
+                    j["mu_M"].dump().c_str(), mu_err, mesh_.dx, second_.dx, error_order_);
     }
     if (res.diverged) {
       std::cerr << "groove simulate: " << res.stop_reason << "\n";
@@ -257,7 +334,9 @@ class SimulateCommand : public Command {
   ExplicitOptions explicit_;
   ImplicitOptions implicit_;
   SimulationOptions sim_;
-  bool full_ = false;
+  bool full_ = false, quiet_ = false, resolved_ = false, error_estimate_ = false;
+  double error_ratio_ = 1.5, error_order_ = 1.0;
+  MeshOptions second_;
   std::string integrator_ = "implicit", out_, snapshots_;
   int max_steps_ = 0;
   bool json_ = false, no_periodic_stop_ = false;

@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 
+#include "groove/solver/run_file.hpp"
 #include "params.hpp"
 
 namespace groove::app {
@@ -16,10 +17,18 @@ class Command {
   virtual void setup(CLI::App& cmd) = 0;
   /// Runs the command; returns the exit status.
   virtual int run() = 0;
+  /// Applies the config, validates everything and returns the resolved inputs
+  /// (what /parameters records) without running; for sweeps and their cache.
+  virtual AttributeMap resolve() { throw std::logic_error("this command cannot be resolved"); }
+  /// No progress or report lines (the sweep runs many cases in one process).
+  virtual void setQuiet(bool) {}
 };
 
 std::unique_ptr<Command> makeTheoryCommand();
 std::unique_ptr<Command> makeMeshCommand();
 std::unique_ptr<Command> makeSimulateCommand();
+std::unique_ptr<Command> makeCalibrateCommand();
+std::unique_ptr<Command> makeSweepCommand();
+std::unique_ptr<Command> makeOptimizeCommand();
 
 }  // namespace groove::app

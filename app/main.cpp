@@ -32,6 +32,12 @@ int main(int argc, char** argv) {
   add("simulate", "3D FEM stick-slip run: relaxation under P_ext, then the push to periodic "
                   "stick-slip (F_T/F_N, S~, mu_M, S_c)", makeSimulateCommand());
   add("mesh", "parametric gmsh mesh of the grooved block (.msh 4.1 or 2.2)", makeMeshCommand());
+  add("calibrate", "fit the reduced model's alpha to FEM mu_M and S_c (run files or a CSV "
+                   "table)", makeCalibrateCommand());
+  add("sweep", "run a grid, list or Latin hypercube of simulate cases (cached; under mpirun "
+               "master-worker), with an index of mu_M and S_c", makeSweepCommand());
+  add("optimize", "grooves for a target mu_M: the reduced model proposes, --verify checks and "
+                  "corrects with the FEM", makeOptimizeCommand());
 
   try {
     app.parse(argc, argv);

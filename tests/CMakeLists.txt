@@ -14,7 +14,7 @@ function(groove_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-set(GROOVE_TEST_LAYERS geometry solver calibrate optimize app)
+set(GROOVE_TEST_LAYERS geometry solver calibrate optimize app regression)
 if(GROOVE_GEOMETRY_ONLY)
   set(GROOVE_TEST_LAYERS geometry)
 endif()

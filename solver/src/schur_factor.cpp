@@ -2,7 +2,6 @@
 
 #include <cholmod.h>
 
-#include <Eigen/OrderingMethods>
 #include <stdexcept>
 #include <vector>
 
@@ -26,31 +25,12 @@ struct SchurFactor::Impl {
   }
 };
 
-SchurFactor::SchurFactor() : impl_(new Impl) {}
-SchurFactor::~SchurFactor() { delete impl_; }
-
-bool SchurFactor::compute(const Eigen::SparseMatrix<double>& A, int nb) {
-  n_ = int(A.rows());
-  nb_ = nb;
-  const int nt = n_ - nb;
-  Impl& m = *impl_;
-  if (m.L) cholmod_free_factor(&m.L, &m.c);
-
-  // AMD on the leading block, the trailing dofs after it in their given order.
-  Eigen::SparseMatrix<double> lower = A.triangularView<Eigen::Lower>();
-  lower.makeCompressed();
-  {
-    Eigen::SparseMatrix<double> Abb = A.topLeftCorner(nb, nb);
-    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> p;
-    Eigen::AMDOrdering<int> amd;
-    amd(Abb.selfadjointView<Eigen::Lower>(), p);
-    // Eigen's orderings return the inverse permutation (new -> old), as CHOLMOD wants.
-    m.perm.assign(n_, 0);
-    for (int i = 0; i < nb; ++i) m.perm[i] = p.indices()[i];
-    for (int i = nb; i < n_; ++i) m.perm[i] = i;
-  }
+namespace {
+// A CHOLMOD view (no copy) of a compressed lower triangle.
+cholmod_sparse view(Eigen::SparseMatrix<double>& lower) {
   cholmod_sparse cs{};
-  cs.nrow = cs.ncol = std::size_t(n_);
+  cs.nrow = std::size_t(lower.rows());
+  cs.ncol = std::size_t(lower.cols());
   cs.nzmax = std::size_t(lower.nonZeros());
   cs.p = lower.outerIndexPtr();
   cs.i = lower.innerIndexPtr();
@@ -61,6 +41,43 @@ bool SchurFactor::compute(const Eigen::SparseMatrix<double>& A, int nb) {
   cs.dtype = CHOLMOD_DOUBLE;
   cs.sorted = 1;
   cs.packed = 1;
+  return cs;
+}
+}  // namespace
+
+SchurFactor::SchurFactor() : impl_(new Impl) {}
+SchurFactor::~SchurFactor() { delete impl_; }
+
+bool SchurFactor::compute(const Eigen::SparseMatrix<double>& A, int nb) {
+  n_ = int(A.rows());
+  nb_ = nb;
+  const int nt = n_ - nb;
+  Impl& m = *impl_;
+  if (m.L) cholmod_free_factor(&m.L, &m.c);
+
+  // The leading block ordered as CHOLMOD would order it alone (the better of AMD
+  // and METIS by its own fill count), the trailing dofs after it as given.
+  Eigen::SparseMatrix<double> lower = A.triangularView<Eigen::Lower>();
+  lower.makeCompressed();
+  {
+    Eigen::SparseMatrix<double> Abb = lower.topLeftCorner(nb, nb);
+    Abb.makeCompressed();
+    cholmod_sparse cb = view(Abb);
+    cholmod_common c0;
+    cholmod_start(&c0);
+    c0.nmethods = 2;
+    c0.method[0].ordering = CHOLMOD_AMD;
+    c0.method[1].ordering = CHOLMOD_METIS;
+    c0.print = 0;
+    cholmod_factor* L0 = cholmod_analyze(&cb, &c0);
+    if (!L0) throw std::runtime_error("CHOLMOD analyze failed");
+    const int* p0 = static_cast<const int*>(L0->Perm);
+    m.perm.assign(p0, p0 + nb);
+    for (int i = nb; i < n_; ++i) m.perm.push_back(i);
+    cholmod_free_factor(&L0, &c0);
+    cholmod_finish(&c0);
+  }
+  cholmod_sparse cs = view(lower);
   m.L = cholmod_analyze_p(&cs, m.perm.data(), nullptr, 0, &m.c);
   if (!m.L) throw std::runtime_error("CHOLMOD analyze failed");
   const int* P = static_cast<const int*>(m.L->Perm);

@@ -95,7 +95,9 @@ SimulationResult runStickSlip(const BlockModel& block, Integrator& in,
                                                  : d);
       break;
     }
-    res.stop_reason = stopReason({opt.cycles, opt.stop_when_periodic, opt.u_max}, analysis, s);
+    res.stop_reason = stopReason(
+        {opt.cycles, opt.stop_when_periodic, opt.u_max, opt.steady_slide_L * block.design().L},
+        analysis, s);
     if (!res.stop_reason.empty()) {
       res.finished = true;
       break;

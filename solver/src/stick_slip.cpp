@@ -98,6 +98,8 @@ std::string stopReason(const StopRules& rules, const StickSlipAnalysis& a, const
     return "reached " + std::to_string(rules.cycles) + " bulk slips";
   if (rules.when_periodic && a.periodic()) return "periodic stick-slip";
   if (rules.u_max > 0 && s.U >= rules.u_max) return "reached u-max";
+  if (rules.steady_slide_U > 0 && a.inBulkSlip() && s.U - a.slipOnsetU() >= rules.steady_slide_U)
+    return "steady sliding: no re-stick after the bulk slip";
   return "";
 }
 

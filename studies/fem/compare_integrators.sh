@@ -9,7 +9,7 @@ dx=${1:-0.25}; shift || true
 out=${OUT:-out/compare/$dx}; mkdir -p "$out"
 export OMP_NUM_THREADS=${OMP_NUM_THREADS:-1}
 for integ in explicit implicit; do
-  ./build/app/groove simulate --integrator "$integ" --phi 0 --dx "$dx" --u-max 0.06 --cycles 6 \
+  "${GROOVE:-./build/app/groove}" simulate --integrator "$integ" --phi 0 --dx "$dx" --u-max 0.06 --cycles 6 \
     --out "$out/$integ.h5" --json "$@" > "$out/$integ.json"
 done
 /usr/bin/python3 - "$out" <<'PY'

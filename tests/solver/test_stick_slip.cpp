@@ -79,3 +79,28 @@ TEST(StickSlipAnalysis, OptionsAreValidated) {
   o.periodic_cycles = 1;
   EXPECT_THROW(StickSlipAnalysis{o}, ParameterError);
 }
+
+TEST(StopRules, SteadySlidingStopsABulkSlipThatNeverReSticks) {
+  StickSlipOptions o;
+  o.v_rapid = 1;
+  StickSlipAnalysis a(o);
+  StopRules r;
+  r.steady_slide_U = 0.05;
+  Sample s;
+  for (int i = 0; i <= 100; ++i) {  // precursor to S~ = 1 at U = 0.1, then sliding on
+    s.U = 0.001 * i;
+    s.S_tilde = std::min(1.0, s.U / 0.1);
+    s.FT_FN = 0.3;
+    a.add(s);
+  }
+  EXPECT_TRUE(a.inBulkSlip());
+  EXPECT_EQ(stopReason(r, a, s), "");
+  s.U = 0.149;
+  a.add(s);
+  EXPECT_EQ(stopReason(r, a, s), "");
+  s.U = 0.151;
+  a.add(s);
+  EXPECT_NE(stopReason(r, a, s).find("steady sliding"), std::string::npos);
+  r.steady_slide_U = 0;  // off
+  EXPECT_EQ(stopReason(r, a, s), "");
+}

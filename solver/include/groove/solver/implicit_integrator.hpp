@@ -39,7 +39,7 @@
 namespace groove {
 
 struct ImplicitOptions {
-  double tol = 1e-4;      ///< relative local-error tolerance
+  double tol = 1e-3;      ///< relative local-error tolerance (measured: mu_M within 0.02% of explicit)
   double dt_initial = 1e-3;
   double dt_min = 1e-10;  ///< below this the run fails with a diagnosis
   double dt_max = 0;      ///< 0: L 1e-4 / V

@@ -10,7 +10,8 @@
 //     from the back solve L^T [x_b; .] = [y_b; L_tt^T x_t].
 // A stage of the implicit integrator (condense, a small dense Newton, expand)
 // then costs one forward and one back solve.
-// The leading block is ordered by AMD; CHOLMOD (supernodal, BLAS) factorizes.
+// The leading block is ordered by AMD or METIS (whichever CHOLMOD finds sparser);
+// CHOLMOD (supernodal, BLAS) factorizes.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 

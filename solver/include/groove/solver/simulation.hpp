@@ -19,6 +19,7 @@ struct SimulationOptions {
   int cycles = 0;                 ///< stop after this many bulk slips (0: no bound)
   bool stop_when_periodic = true;
   double u_max = 0;               ///< 0: no bound
+  double steady_slide_L = 0.02;   ///< steady-sliding stop after this U / L in one slip (0: off)
   long max_steps = 0;             ///< 0: no bound
   double sample_dU = 0;           ///< store a sample at least every sample_dU of U (0: L 1e-5)
   std::vector<double> snapshot_U;  ///< field snapshots at these plate displacements

@@ -60,6 +60,8 @@ class StickSlipAnalysis {
   const std::vector<BulkSlip>& events() const { return events_; }
   int cycles() const { return static_cast<int>(events_.size()); }
   bool inBulkSlip() const { return in_slip_; }
+  /// U at which the bulk slip under way started (meaningful while inBulkSlip()).
+  double slipOnsetU() const { return current_.U; }
   /// True once the last periodic_cycles peaks agree within periodic_tol.
   bool periodic() const;
   /// Periodic value (mean over the periodic cycles), else the last cycle's peak;
@@ -84,11 +86,14 @@ class StickSlipAnalysis {
 };
 
 /// The stop rules every stick-slip run shares: a number of bulk slips, the
-/// periodic regime, a largest plate displacement (0 or false: not used).
+/// periodic regime, a largest plate displacement, and steady sliding: a bulk
+/// slip that has not re-stuck after the plate moved steady_slide_U (the law's
+/// weakening is then too weak for stick-slip; 0 or false: not used).
 struct StopRules {
   int cycles = 0;
   bool when_periodic = false;
   double u_max = 0;
+  double steady_slide_U = 0;
 };
 /// The reason to stop after sample s, or an empty string to go on.
 std::string stopReason(const StopRules& rules, const StickSlipAnalysis& a, const Sample& s);

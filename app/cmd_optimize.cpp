@@ -1,0 +1,249 @@
+// groove optimize: grooves for a target mu_M. The reduced model with a
+// calibrated alpha proposes (optimize/design_search.hpp); with --verify the FEM
+// evaluates the proposal and a closed loop corrects for the discrepancy
+// (optimize/verify.hpp), every FEM run through the sweep cache.
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "command.hpp"
+#include "common.hpp"
+#include "groove/geometry/generator.hpp"
+#include "groove/geometry/msh_io.hpp"
+#include "groove/geometry/parameter.hpp"
+#include "groove/optimize/verify.hpp"
+#include "sweep.hpp"
+
+#ifndef GROOVE_SOURCE_DIR
+#define GROOVE_SOURCE_DIR ""
+#endif
+
+namespace groove::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string num(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+nlohmann::json orNull(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+class OptimizeCommand : public Command {
+ public:
+  void setup(CLI::App& cmd) override {
+    reg_ = std::make_unique<ParamRegistry>(cmd);
+    auto& r = *reg_;
+    r.addConfigOption();
+    r.add("target", "target-mu", &p_.target, "target macroscopic static friction mu_M", "-");
+    r.add("target", "tol", &p_.tol, "reduced model: |mu_M - target| allowed", "-");
+    r.add("target", "objective", &objective_,
+          "secondary objective among the designs that meet the target: contact (most contact "
+          "area), shallow, robust (least sensitive to the tolerances), pillars (fewest)");
+    r.add("target", "alpha", &p_.alpha, "reduced model's alpha (default: the paper's 0.2)", "-");
+    r.add("target", "calibration", &calibration_, "alpha.json from groove calibrate (sets alpha)");
+    addLoading(r, p_.loading);
+    r.add("design", "L", &p_.block.L, "block length L (driving direction y)", "length");
+    r.add("design", "W", &p_.block.W, "block width W (x)", "length");
+    r.add("design", "H", &p_.block.H, "block height H (z)", "length");
+    addMaterial(r, p_.material);
+    addFriction(r, p_.friction);
+    auto& b = p_.bounds;
+    r.add("bounds", "nx-min", &b.nx_min, "fewest pillars");
+    r.add("bounds", "nx-max", &b.nx_max, "most pillars");
+    r.add("bounds", "min-pillar", &b.min_pillar, "narrowest pillar W/n_x - l_g (with --verify at least 2 dx)", "length");
+    r.add("bounds", "min-groove", &b.min_groove, "narrowest groove l_g", "length");
+    r.add("bounds", "min-depth", &b.min_depth, "shallowest groove", "length");
+    r.add("bounds", "max-depth", &b.max_depth, "deepest groove (< H)", "length");
+    r.add("bounds", "tol-lg", &b.tol_lg, "manufacturing tolerance on l_g (robust objective)", "length");
+    r.add("bounds", "tol-d", &b.tol_d, "manufacturing tolerance on d (robust objective)", "length");
+    r.addFlag("verify", "verify", &verify_, "evaluate with the FEM and correct until it meets the target");
+    r.add("verify", "verify-tol", &vo_.tol, "FEM: |mu_M - target| accepted", "-");
+    r.add("verify", "max-evaluations", &vo_.max_evaluations, "FEM runs at most");
+    r.add("verify", "dx", &dx_, "FEM mesh size at the contact face", "length");
+    r.add("verify", "cycles", &cycles_, "FEM: stop after this many bulk slips (periodic stops first)");
+    r.add("verify", "cache-dir", &cache_dir_, "where FEM runs are cached (a sweep directory)");
+    r.add("output", "out", &out_, "design JSON");
+    r.add("output", "mesh-out", &mesh_out_, "mesh of the design (.msh; empty: none)");
+    r.add("output", "plot", &plot_, "F_T/F_N trace of the verifying run (PNG; empty: none)");
+    r.addFlag("output", "json", &json_, "print the design JSON on stdout");
+  }
+
+  int run() override {
+    // 1. Validate everything before any work.
+    reg_->applyConfig();
+    p_.objective = parseSecondary(objective_);
+    p_.material.validate();
+    p_.friction.validate();
+    p_.loading.validate();
+    require("target-mu", p_.target, openInterval(0.0, 1.0));
+    if (!calibration_.empty()) {
+      require("calibration", !reg_->given("alpha"), "give either alpha or calibration, not both");
+      p_.alpha = readAlpha(calibration_);
+    }
+    require("alpha", p_.alpha, Range{0.0, 1.0, false, true});
+    vo_.validate();
+    require("dx", dx_, Range{0.0, p_.block.H / 2, false, true});
+    require("cycles", cycles_ >= 1, "must be >= 1");
+    if (verify_) {  // pillars the FEM mesh can resolve
+      if (!reg_->given("min-pillar")) p_.bounds.min_pillar = std::max(p_.bounds.min_pillar, 2 * dx_);
+      require("min-pillar", p_.bounds.min_pillar >= 2 * dx_ * (1 - 1e-12),
+              "must be at least 2 dx = " + num(2 * dx_) + " with --verify");
+    }
+    p_.bounds.validate(p_.block);
+    requireWritable("out", out_);
+    if (!mesh_out_.empty()) requireWritable("mesh-out", mesh_out_);
+    if (!plot_.empty() && verify_) requireWritable("plot", plot_);
+
+    // 2. The reduced-model design (refuses unreachable targets with the range).
+    const auto t0 = std::chrono::steady_clock::now();
+    const DesignResult reduced = optimizeDesign(p_);
+    const double t_reduced = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    nlohmann::json j;
+    j["target"] = p_.target;
+    j["pext"] = p_.loading.pext;
+    j["alpha"] = p_.alpha;
+    j["objective"] = objective_;
+    j["reduced_seconds"] = t_reduced;
+    DesignResult chosen = reduced;
+    FemPoint fem;
+    std::vector<FemPoint> history;
+    bool converged = false;
+    std::string message;
+    if (verify_) {
+      RunCache cache(cache_dir_);
+      fs::create_directories(cache_dir_);
+      int k = 0;
+      auto evaluate = [&](const GrooveDesign& g) {
+        ++k;
+        say("FEM evaluation " + std::to_string(k) + ": n_x " + std::to_string(g.nx) + ", l_g " +
+            num(g.grooveWidth()).substr(0, 8) + ", d " + num(g.depth).substr(0, 8) + " ...");
+        const CaseResult r = cache.run(caseFor(g));
+        FemPoint f;
+        f.design = g;
+        f.mu_fem = r.periodic || r.cycles > 0 ? r.mu_M : NAN;
+        f.run_file = r.run_file;
+        f.status = r.status + (r.message.empty() ? "" : ": " + r.message);
+        say("  mu_M (FEM) " + num(f.mu_fem).substr(0, 8) + " (" + r.status + ", " +
+            num(r.wall_s).substr(0, 6) + " s)");
+        return f;
+      };
+      const VerifyResult v = verifyDesign(p_, evaluate, vo_);
+      chosen = v.design;
+      fem = v.fem;
+      history = v.history;
+      converged = v.converged;
+      message = v.message;
+      if (history.empty() || !std::isfinite(fem.mu_fem)) {
+        std::cerr << "groove optimize: " << message << "\n";
+        return kExitFailure;
+      }
+    }
+    const GrooveDesign& g = chosen.design;
+    j["design"] = {{"nx", g.nx}, {"phi", g.phi}, {"groove_width", g.grooveWidth()},
+                   {"depth", g.depth}, {"kappa", chosen.kappa}, {"L", g.L}, {"W", g.W}, {"H", g.H}};
+    j["mu_M_reduced"] = reducedMuM(p_, g);
+    j["sensitivity"] = chosen.sensitivity;
+    j["reduced_evaluations"] = chosen.evaluations;
+    j["mu_M_fem"] = verify_ ? orNull(fem.mu_fem) : nlohmann::json(nullptr);
+    j["mu_M_fem_error"] = verify_ ? orNull(fem.mu_error) : nlohmann::json(nullptr);
+    j["evaluations"] = verify_ ? int(history.size()) : 0;
+    if (verify_) {
+      j["converged"] = converged;
+      j["message"] = message;
+      j["fem"] = {{"dx", dx_}, {"run_file", fem.run_file}, {"cache_dir", cache_dir_}};
+      for (const auto& h : history)
+        j["history"].push_back({{"nx", h.design.nx}, {"phi", h.design.phi}, {"depth", h.design.depth},
+                                {"mu_M_reduced", h.mu_red}, {"mu_M_fem", orNull(h.mu_fem)},
+                                {"run_file", h.run_file}});
+    }
+    // 3. Outputs: the design's mesh, the trace picture, the design JSON (last).
+    if (!mesh_out_.empty()) {
+      MeshOptions mo;
+      mo.dx = verify_ ? dx_ : std::min(dx_, (g.W / g.nx - g.grooveWidth()) / 2);
+      writeMsh(generateMesh(g, mo), mesh_out_);
+      j["mesh"] = mesh_out_;
+    }
+    if (verify_ && !plot_.empty()) {
+      const std::string script = std::string(GROOVE_SOURCE_DIR) + "/studies/fem/plot_trace.py";
+      if (fs::exists(script) && fs::exists("/usr/bin/python3")) {
+        const std::string cmd = "/usr/bin/python3 '" + script + "' '" + fem.run_file + "' --out '" +
+                                plot_ + "' >/dev/null 2>&1";
+        if (std::system(cmd.c_str()) == 0) j["plot"] = plot_;
+        else say("warning: the trace plot failed (" + cmd + ")");
+      }
+    }
+    {
+      const std::string tmp = out_ + ".tmp";
+      std::ofstream(tmp) << j.dump(2) << "\n";
+      fs::rename(tmp, out_);
+    }
+    if (json_) std::cout << j.dump(2) << "\n";
+    else {
+      std::printf("design for mu_M = %.4f at P_ext = %.4g (alpha %.4g, objective %s):\n", p_.target,
+                  p_.loading.pext, p_.alpha, objective_.c_str());
+      std::printf("  n_x %d, groove width l_g %.6f (phi %.6f), depth d %.6f, kappa %.6f\n", g.nx,
+                  g.grooveWidth(), g.phi, g.depth, chosen.kappa);
+      std::printf("  reduced model mu_M %.6f (search %.1f ms)\n", reducedMuM(p_, g), 1e3 * t_reduced);
+      if (verify_)
+        std::printf("  FEM mu_M %.6f at dx = %.4g after %zu evaluation(s): %s\n", fem.mu_fem, dx_,
+                    history.size(), message.c_str());
+      std::printf("  written: %s\n", out_.c_str());
+    }
+    return verify_ && !converged ? kExitFailure : 0;
+  }
+
+ private:
+  void say(const std::string& s) const {
+    if (!json_ || isatty(STDERR_FILENO)) std::fprintf(stderr, "%s\n", s.c_str());
+  }
+
+  static double readAlpha(const std::string& path) {
+    std::ifstream f(path);
+    require("calibration", bool(f), "cannot read '" + path + "'");
+    nlohmann::json j;
+    try {
+      f >> j;
+    } catch (const std::exception& e) {
+      throw ParameterError("calibration", "'" + path + "' is not JSON: " + e.what());
+    }
+    require("calibration", j.contains("alpha") && j["alpha"].is_number(),
+            "'" + path + "' has no numeric \"alpha\" (write it with groove calibrate)");
+    return j["alpha"].get<double>();
+  }
+
+  // The simulate case for a design: the same material, friction and loading.
+  CaseInputs caseFor(const GrooveDesign& g) const {
+    const auto& m = p_.material;
+    const auto& f = p_.friction;
+    const auto& l = p_.loading;
+    return {{"L", num(g.L)},       {"W", num(g.W)},           {"H", num(g.H)},
+            {"nx", std::to_string(g.nx)}, {"phi", num(g.phi)}, {"depth", num(g.depth)},
+            {"pext", num(l.pext)}, {"V", num(l.V)},           {"E", num(m.E)},
+            {"nu", num(m.nu)},     {"rho", num(m.rho)},       {"eta1", num(m.eta1)},
+            {"eta2", num(m.eta2)}, {"mu-s", num(f.mu_s)},     {"mu-k", num(f.mu_k)},
+            {"vc", num(f.vc)},     {"ve", num(f.ve)},         {"dx", num(dx_)},
+            {"cycles", std::to_string(cycles_)}};
+  }
+
+  std::unique_ptr<ParamRegistry> reg_;
+  DesignProblem p_;
+  VerifyOptions vo_;
+  std::string objective_ = "contact", calibration_, cache_dir_ = "out/runs-cache";
+  std::string out_ = "design.json", mesh_out_, plot_;
+  double dx_ = 1.0 / 8.0;
+  int cycles_ = 8;
+  bool verify_ = false, json_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> makeOptimizeCommand() { return std::make_unique<OptimizeCommand>(); }
+
+}  // namespace groove::app

@@ -1,0 +1,341 @@
+// groove sweep --config SWEEP.toml: a grid, a list or a Latin hypercube of
+// `groove simulate` cases; one run file per case plus an index (CSV and HDF5).
+// Finished cases are cached (sweep.hpp), so a killed sweep started again runs
+// only what is missing. Under mpirun, rank 0 hands cases out to the other ranks
+// as they become free (master-worker); without MPI the cases run in turn.
+//
+//   [sweep]  mode = "grid" | "list" | "lhs", out = "DIR", samples = N, seed = S
+//   [base]   simulate parameters shared by every case (dx = 0.0833, cycles = 6, ...)
+//   [grid]   phi = [0, 0.25], depth = [0.1, 0.5]       (the cartesian product)
+//   [[case]] phi = 0.5                                  (one table per case)
+//   [lhs]    phi = [0, 0.75], depth = [0.1, 0.5]        ([min, max] per parameter)
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <thread>
+
+#ifdef GROOVE_HAVE_MPI
+#include <mpi.h>
+#endif
+
+#include "command.hpp"
+#include "common.hpp"
+#include "groove/geometry/parameter.hpp"
+#include "sweep.hpp"
+
+namespace groove::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The shortest text that reads back as the same double.
+std::string shortest(double x) {
+  char buf[32];
+  for (int p = 6; p <= 17; ++p) {
+    std::snprintf(buf, sizeof buf, "%.*g", p, x);
+    if (std::strtod(buf, nullptr) == x) break;
+  }
+  return buf;
+}
+
+std::string valueText(const toml::node& n, const std::string& where) {
+  if (auto v = n.value<bool>(); v && n.is_boolean()) return *v ? "true" : "false";
+  if (n.is_integer()) return std::to_string(*n.value<long long>());
+  if (n.is_floating_point()) return shortest(*n.value<double>());
+  if (n.is_string()) return *n.value<std::string>();
+  throw ParameterError(where, "'" + where + "' must be a number, a boolean or a string");
+}
+
+struct Sweep {
+  std::string mode = "grid", out = "sweep";
+  int samples = 0;
+  long long seed = 1;
+  std::vector<CaseInputs> cases;
+};
+
+Sweep readSweep(const std::string& path) {
+  toml::table t;
+  try {
+    t = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream s;
+    s << "cannot read '" << path << "': " << e.description() << " (line " << e.source().begin.line
+      << ")";
+    throw ParameterError("config", s.str());
+  }
+  for (const auto& [k, v] : t)
+    require("config", k == "sweep" || k == "base" || k == "grid" || k == "case" || k == "lhs",
+            "unknown table '" + std::string(k.str()) + "' (allowed: sweep, base, grid, case, lhs)");
+  Sweep s;
+  if (auto* sw = t["sweep"].as_table()) {
+    for (const auto& [k, v] : *sw) {
+      const std::string key(k.str());
+      if (key == "mode") s.mode = valueText(v, "sweep.mode");
+      else if (key == "out") s.out = valueText(v, "sweep.out");
+      else if (key == "samples") {
+        require("sweep.samples", v.is_integer(), "must be an integer");
+        s.samples = int(*v.value<long long>());
+      } else if (key == "seed") {
+        require("sweep.seed", v.is_integer(), "must be an integer");
+        s.seed = *v.value<long long>();
+      } else throw ParameterError("sweep." + key, "unknown key 'sweep." + key + "' (allowed: mode, out, samples, seed)");
+    }
+  }
+  require("sweep.mode", s.mode == "grid" || s.mode == "list" || s.mode == "lhs",
+          "must be 'grid', 'list' or 'lhs'");
+  CaseInputs base;
+  if (auto* b = t["base"].as_table())
+    for (const auto& [k, v] : *b) base[std::string(k.str())] = valueText(v, "base." + std::string(k.str()));
+  require("base", !base.count("out"), "'out' is set per case by the sweep");
+
+  if (s.mode == "grid") {
+    auto* g = t["grid"].as_table();
+    require("grid", g && !g->empty(), "mode 'grid' needs a [grid] table of value lists");
+    s.cases = {base};
+    for (const auto& [k, v] : *g) {
+      const std::string name(k.str());
+      auto* arr = v.as_array();
+      require("grid." + name, arr && !arr->empty(), "must be a non-empty list of values");
+      std::vector<CaseInputs> next;
+      for (const auto& c : s.cases)
+        for (const auto& x : *arr) {
+          CaseInputs n = c;
+          n[name] = valueText(x, "grid." + name);
+          next.push_back(n);
+        }
+      s.cases = std::move(next);
+    }
+  } else if (s.mode == "list") {
+    auto* arr = t["case"].as_array();
+    require("case", arr && !arr->empty(), "mode 'list' needs [[case]] tables");
+    for (const auto& c : *arr) {
+      auto* ct = c.as_table();
+      require("case", ct != nullptr, "every [[case]] must be a table");
+      CaseInputs n = base;
+      for (const auto& [k, v] : *ct) n[std::string(k.str())] = valueText(v, "case." + std::string(k.str()));
+      s.cases.push_back(n);
+    }
+  } else {
+    auto* l = t["lhs"].as_table();
+    require("lhs", l && !l->empty(), "mode 'lhs' needs an [lhs] table of [min, max] ranges");
+    require("sweep.samples", s.samples >= 1 && s.samples <= 100000, "must be in [1, 100000]");
+    std::mt19937_64 rng(static_cast<std::uint64_t>(s.seed));
+    s.cases.assign(s.samples, base);
+    for (const auto& [k, v] : *l) {
+      const std::string name(k.str());
+      auto* arr = v.as_array();
+      require("lhs." + name, arr && arr->size() == 2 && (*arr)[0].is_number() && (*arr)[1].is_number(),
+              "must be [min, max]");
+      const double lo = *(*arr)[0].value<double>(), hi = *(*arr)[1].value<double>();
+      require("lhs." + name, std::isfinite(lo) && std::isfinite(hi) && lo <= hi, "needs finite min <= max");
+      const bool integer = (*arr)[0].is_integer() && (*arr)[1].is_integer();
+      // One sample per stratum, strata shuffled independently per parameter.
+      std::vector<int> strata(s.samples);
+      for (int i = 0; i < s.samples; ++i) strata[i] = i;
+      std::shuffle(strata.begin(), strata.end(), rng);
+      std::uniform_real_distribution<double> u(0.0, 1.0);
+      for (int i = 0; i < s.samples; ++i) {
+        const double x = lo + (hi - lo) * (strata[i] + u(rng)) / s.samples;
+        char buf[32];
+        if (integer) std::snprintf(buf, sizeof buf, "%lld", (long long)std::llround(x));
+        s.cases[i][name] = integer ? std::string(buf) : shortest(x);
+      }
+    }
+  }
+  require("sweep", !s.cases.empty(), "no cases");
+  return s;
+}
+
+#ifdef GROOVE_HAVE_MPI
+bool launchedByMpirun() {
+  return std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") || std::getenv("PMIX_RANK");
+}
+#endif
+
+class SweepCommand : public Command {
+ public:
+  void setup(CLI::App& cmd) override {
+    cmd.add_option("--config", config_, "SWEEP.toml: [sweep], [base], and [grid] | [[case]] | [lhs]")
+        ->required();
+    cmd.add_option("--out", out_, "output directory (overrides sweep.out)");
+    cmd.add_flag("--dry-run", dry_, "list the cases and their cache state, run nothing");
+    cmd.add_flag("--json", json_, "print the index as one JSON object on stdout");
+  }
+
+  int run() override {
+    int rank = 0, size = 1;
+#ifdef GROOVE_HAVE_MPI
+    const bool mpi = launchedByMpirun();
+    if (mpi) {
+      MPI_Init(nullptr, nullptr);
+      MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+      MPI_Comm_size(MPI_COMM_WORLD, &size);
+    }
+    struct Finalize {
+      bool on;
+      ~Finalize() { if (on) MPI_Finalize(); }
+    } finalize{mpi};
+#endif
+    // Every rank validates every case before any work (a bad case: exit 2, nothing run).
+    Sweep s = readSweep(config_);
+    if (!out_.empty()) s.out = out_;
+    const fs::path dir(s.out);
+    require("out", !fs::exists(dir) || fs::is_directory(dir), "'" + s.out + "' is not a directory");
+    if (!fs::exists(dir)) requireWritable("out", s.out);
+    RunCache cache(s.out);
+    std::vector<std::string> keys;
+    for (std::size_t i = 0; i < s.cases.size(); ++i) {
+      try {
+        keys.push_back(cache.key(s.cases[i]));
+      } catch (const ParameterError& e) {
+        throw ParameterError(e.parameter(), "case " + std::to_string(i) + ": " + e.what());
+      }
+    }
+    if (dry_) {
+      if (rank == 0)
+        for (std::size_t i = 0; i < s.cases.size(); ++i)
+          std::printf("%4zu %s %s\n", i, keys[i].c_str(), cache.lookup(keys[i]) ? "cached" : "to run");
+      return 0;
+    }
+    fs::create_directories(dir / "runs");
+    std::vector<CaseResult> results(s.cases.size());
+    const auto t0 = std::chrono::steady_clock::now();
+    auto runCase = [&](std::size_t i) {
+      results[i] = cache.run(s.cases[i]);
+      std::fprintf(stderr, "[rank %d] case %zu/%zu %s: %s mu_M %.6g S_c %.4g%s%s\n", rank, i + 1,
+                   s.cases.size(), keys[i].c_str(), results[i].status.c_str(), results[i].mu_M,
+                   results[i].S_c, results[i].message.empty() ? "" : " -- ",
+                   results[i].message.c_str());
+    };
+    if (size == 1) {
+      for (std::size_t i = 0; i < s.cases.size(); ++i) runCase(i);
+    } else {
+#ifdef GROOVE_HAVE_MPI
+      masterWorker(rank, size, s.cases.size(), runCase);
+#endif
+    }
+    if (rank != 0) return 0;
+    // The index from the run files (the workers' results live there).
+    for (std::size_t i = 0; i < s.cases.size(); ++i)
+      if (results[i].key.empty()) {
+        if (auto r = cache.lookup(keys[i])) results[i] = *r;
+        else results[i] = CaseResult{keys[i], "", "failed", "no run file", NAN, NAN, 0, 0, 0};
+        if (results[i].status == "cached") results[i].status = "done";
+      }
+    writeIndex(dir, s, keys, results);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    int failed = 0;
+    for (const auto& r : results) failed += r.status == "failed";
+    std::fprintf(stderr, "sweep: %zu cases (%d failed) in %.1f s on %d rank(s); index %s\n",
+                 s.cases.size(), failed, wall, size, (dir / "index.csv").c_str());
+    if (json_) {
+      nlohmann::json j;
+      j["out"] = s.out;
+      j["wall_s"] = wall;
+      j["ranks"] = size;
+      for (std::size_t i = 0; i < results.size(); ++i)
+        j["cases"].push_back({{"key", keys[i]}, {"status", results[i].status},
+                              {"mu_M", nan2null(results[i].mu_M)}, {"S_c", nan2null(results[i].S_c)},
+                              {"run_file", results[i].run_file}, {"inputs", s.cases[i]}});
+      std::cout << j.dump(2) << "\n";
+    }
+    return failed ? kExitFailure : 0;
+  }
+
+ private:
+  static nlohmann::json nan2null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+#ifdef GROOVE_HAVE_MPI
+  // Rank 0 answers each free worker with the next case index (-1: stop). It
+  // polls instead of blocking so that it does not spin a core.
+  template <typename F>
+  static void masterWorker(int rank, int size, std::size_t n, F&& runCase) {
+    enum { kReady = 1, kWork = 2 };
+    if (rank == 0) {
+      std::size_t next = 0;
+      int stopped = 0;
+      while (stopped < size - 1) {
+        int dummy, flag = 0;
+        MPI_Status st;
+        MPI_Request req;
+        MPI_Irecv(&dummy, 1, MPI_INT, MPI_ANY_SOURCE, kReady, MPI_COMM_WORLD, &req);
+        while (!flag) {
+          MPI_Test(&req, &flag, &st);
+          if (!flag) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        }
+        int job = next < n ? int(next++) : -1;
+        if (job < 0) ++stopped;
+        MPI_Send(&job, 1, MPI_INT, st.MPI_SOURCE, kWork, MPI_COMM_WORLD);
+      }
+    } else {
+      while (true) {
+        int ready = rank, job = -1;
+        MPI_Send(&ready, 1, MPI_INT, 0, kReady, MPI_COMM_WORLD);
+        MPI_Recv(&job, 1, MPI_INT, 0, kWork, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        if (job < 0) break;
+        runCase(std::size_t(job));
+      }
+    }
+    MPI_Barrier(MPI_COMM_WORLD);
+  }
+#endif
+
+  static void writeIndex(const fs::path& dir, const Sweep& s, const std::vector<std::string>& keys,
+                         const std::vector<CaseResult>& results) {
+    std::vector<std::string> names;  // every parameter any case sets
+    for (const auto& c : s.cases)
+      for (const auto& [k, v] : c)
+        if (std::find(names.begin(), names.end(), k) == names.end()) names.push_back(k);
+    const fs::path csv = dir / "index.csv", tmp = dir / "index.csv.tmp";
+    {
+      std::ofstream f(tmp);
+      f << "case,key";
+      for (const auto& n : names) f << ',' << n;
+      f << ",mu_M,S_c,cycles,periodic,wall_s,status,run_file\n";
+      for (std::size_t i = 0; i < results.size(); ++i) {
+        f << i << ',' << keys[i];
+        for (const auto& n : names) f << ',' << (s.cases[i].count(n) ? s.cases[i].at(n) : "");
+        char buf[128];
+        std::snprintf(buf, sizeof buf, ",%.17g,%.17g,%lld,%lld,%.3f,", results[i].mu_M, results[i].S_c,
+                      results[i].cycles, results[i].periodic, results[i].wall_s);
+        f << buf << results[i].status << ','
+          << fs::relative(results[i].run_file.empty() ? dir : fs::path(results[i].run_file), dir).string()
+          << '\n';
+      }
+    }
+    fs::rename(tmp, csv);
+    // The same table in HDF5 (a RunFile with the index as its events-free summary).
+    RunFile idx;
+    idx.parameters["code"] = std::string("groove");
+    idx.parameters["version"] = std::string(version());
+    idx.parameters["model"] = std::string("sweep-index");
+    idx.parameters["cases"] = (long long)results.size();
+    idx.summary["csv"] = std::string("index.csv");
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      const std::string p = "case" + std::to_string(i) + "_";
+      idx.summary[p + "key"] = keys[i];
+      idx.summary[p + "mu_M"] = results[i].mu_M;
+      idx.summary[p + "S_c"] = results[i].S_c;
+      idx.summary[p + "status"] = results[i].status;
+      for (const auto& [k, v] : s.cases[i]) idx.summary[p + k] = v;
+    }
+    idx.write((dir / "index.h5").string());
+  }
+
+  std::string config_, out_;
+  bool dry_ = false, json_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> makeSweepCommand() { return std::make_unique<SweepCommand>(); }
+
+}  // namespace groove::app

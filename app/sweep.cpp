@@ -1,0 +1,142 @@
+#include "sweep.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "command.hpp"
+#include "groove/geometry/parameter.hpp"
+
+namespace groove::app {
+
+namespace fs = std::filesystem;
+
+std::string fnv1a64(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016" PRIx64, h);
+  return buf;
+}
+
+std::string canonicalInputs(const AttributeMap& resolved) {
+  std::ostringstream s;
+  for (const auto& [k, v] : resolved) {
+    if (k == "out" || k == "json") continue;  // where it goes, not what it is
+    s << k << '=';
+    std::visit(
+        [&](const auto& x) {
+          using T = std::decay_t<decltype(x)>;
+          if constexpr (std::is_same_v<T, double>) {
+            char buf[32];
+            std::snprintf(buf, sizeof buf, "%.17g", x);
+            s << buf;
+          } else {
+            s << x;
+          }
+        },
+        v);
+    s << '\n';
+  }
+  return s.str();
+}
+
+namespace {
+// A simulate command parsed from the case's flags (CLI11 wants them reversed).
+std::unique_ptr<Command> parsedSimulate(CLI::App& app, const CaseInputs& c, const std::string& out) {
+  auto cmd = makeSimulateCommand();
+  cmd->setup(app);
+  std::vector<std::string> args;
+  for (const auto& [k, v] : c) {
+    if (v == "true") { args.push_back("--" + k); continue; }
+    if (v == "false") continue;
+    args.push_back("--" + k);
+    args.push_back(v);
+  }
+  if (!out.empty()) { args.push_back("--out"); args.push_back(out); }
+  std::reverse(args.begin(), args.end());
+  try {
+    app.parse(args);
+  } catch (const CLI::ParseError& e) {
+    // CLI11 names the flag in its message.
+    throw ParameterError("case", std::string("sweep case: ") + e.what());
+  }
+  return cmd;
+}
+}  // namespace
+
+RunCache::RunCache(std::string dir) : dir_(std::move(dir)) {}
+
+std::string RunCache::key(const CaseInputs& c) const {
+  CLI::App app;
+  auto cmd = parsedSimulate(app, c, "");
+  return fnv1a64(canonicalInputs(cmd->resolve()));
+}
+
+std::optional<CaseResult> RunCache::lookup(const std::string& key) const {
+  const std::string path = (fs::path(dir_) / "runs" / (key + ".h5")).string();
+  if (!fs::exists(path)) return std::nullopt;
+  try {
+    checkRunFile(path, "run");
+    CaseResult r;
+    r.key = key;
+    r.run_file = path;
+    r.status = "cached";
+    auto num = [&](const char* name) { return std::get<double>(readAttribute(path, "/summary", name)); };
+    auto integer = [&](const char* name) {
+      return std::get<long long>(readAttribute(path, "/summary", name));
+    };
+    r.mu_M = num("mu_M");
+    r.S_c = num("S_c");
+    r.wall_s = num("wall_s");
+    r.cycles = integer("cycles");
+    r.periodic = integer("periodic");
+    const auto why = std::get<std::string>(readAttribute(path, "/summary", "stop_reason"));
+    if (why.find("diverged") != std::string::npos) {
+      r.status = "failed";
+      r.message = why;
+    }
+    return r;
+  } catch (const std::exception&) {
+    return std::nullopt;  // not a complete run file: run the case again
+  }
+}
+
+CaseResult RunCache::run(const CaseInputs& c, bool quiet) const {
+  fs::create_directories(fs::path(dir_) / "runs");
+  const std::string k = key(c);
+  if (auto hit = lookup(k)) return *hit;
+  const std::string path = (fs::path(dir_) / "runs" / (k + ".h5")).string();
+  CLI::App app;
+  auto cmd = parsedSimulate(app, c, path);
+  cmd->setQuiet(quiet);
+  CaseResult r;
+  r.key = k;
+  r.run_file = path;
+  int status = 0;
+  try {
+    status = cmd->run();
+  } catch (const std::exception& e) {
+    r.status = "failed";
+    r.message = e.what();
+    return r;
+  }
+  if (auto done = lookup(k)) {
+    r = *done;
+    r.status = status == 0 ? "done" : "failed";
+    if (status != 0) r.message = "the run diverged (see its run file)";
+  } else {
+    r.status = "failed";
+    r.message = "no run file written";
+  }
+  return r;
+}
+
+}  // namespace groove::app
