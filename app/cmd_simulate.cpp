@@ -57,11 +57,11 @@ class SimulateCommand : public Command {
     r.add("integrator", "tol", &implicit_.tol, "implicit: relative local-error tolerance", "-");
     r.add("integrator", "dt-initial", &implicit_.dt_initial, "implicit: first step", "time");
     r.add("integrator", "dt-max", &implicit_.dt_max, "implicit: largest step (0: L 1e-4 / V)", "time");
+    r.add("integrator", "newton-tol", &implicit_.newton_tol,
+          "implicit: Newton stops at a full step below this times (V + max |v|)", "-");
     r.add("integrator", "rungs", &implicit_.rungs,
           "implicit: step sizes on the ladder 2^(k/rungs) (one factorization per rung)");
     r.add("integrator", "cache", &implicit_.cache, "implicit: factorizations kept in memory");
-    r.add("integrator", "linear-solver", &implicit_.linear_solver,
-          "implicit: sparse Cholesky of the bulk, ldlt (Eigen) or cholmod (supernodal)");
     r.add("integrator", "dt", &explicit_.dt, "explicit: fixed time step (0: the stable step)", "time");
     r.add("integrator", "safety", &explicit_.safety, "fraction of the stable step, 0 < safety <= 1",
           "-");

@@ -20,61 +20,18 @@ void ImplicitOptions::validate() const {
   require("dt-max", dt_max, nonNegative());
   require("cache", cache >= 1, "must be >= 1");
   require("rungs", rungs >= 1 && rungs <= 16, "must be in [1, 16]");
-  require("linear-solver", linear_solver == "ldlt" || linear_solver == "cholmod",
-          "must be 'ldlt' (Eigen simplicial) or 'cholmod' (supernodal)");
 }
-
-namespace {
-// The sparse Cholesky of A_bb: Eigen's simplicial LDL^T or CHOLMOD's supernodal
-// LL^T (ImplicitOptions::linear_solver), behind one solve().
-class BulkSolver {
- public:
-  void compute(const fem::SparseMatrix& A, bool cholmod) {
-    if (cholmod) {
-      chol_ = std::make_unique<Eigen::CholmodSupernodalLLT<fem::SparseMatrix>>();
-      chol_->compute(A);
-      ok_ = chol_->info() == Eigen::Success;
-    } else {
-      ldlt_ = std::make_unique<Eigen::SimplicialLDLT<fem::SparseMatrix>>();
-      ldlt_->compute(A);
-      ok_ = ldlt_->info() == Eigen::Success;
-    }
-  }
-  bool ok() const { return ok_; }
-  template <typename M>
-  Eigen::MatrixXd solve(const M& b) const {
-    return chol_ ? Eigen::MatrixXd(chol_->solve(b)) : Eigen::MatrixXd(ldlt_->solve(b));
-  }
-  Eigen::VectorXd solve(const Eigen::VectorXd& b) const {
-    return chol_ ? Eigen::VectorXd(chol_->solve(b)) : Eigen::VectorXd(ldlt_->solve(b));
-  }
-
- private:
-  std::unique_ptr<Eigen::SimplicialLDLT<fem::SparseMatrix>> ldlt_;
-  std::unique_ptr<Eigen::CholmodSupernodalLLT<fem::SparseMatrix>> chol_;
-  bool ok_ = false;
-};
-}  // namespace
 
 struct ImplicitIntegrator::Factor {
   double d = 0;
-  fem::SparseMatrix A, Abc;  // full iteration matrix; bulk-tangential coupling
-  BulkSolver Abb;            // "ldlt": A_bb alone, S by solves with every column of A_bc
-  detail::SchurFactor schur;  // "cholmod": [b, c, z] with the face last, S read off the factor
-  bool use_schur = false;
-  std::vector<int> zrow;      // contact nodes whose u_z trails the factorization (closed)
-  Eigen::VectorXd solveB(const Eigen::VectorXd& r) const {
-    return use_schur ? schur.solveLeading(r) : Abb.solve(r);
-  }
-  // v_b for given v_c (closed contact: v_z known, already in the right-hand side).
-  Eigen::VectorXd expand(const Eigen::VectorXd& y, const Eigen::VectorXd& vc) const {
-    Eigen::VectorXd vt = Eigen::VectorXd::Zero(vc.size() + Eigen::Index(zrow.size()));
-    vt.head(vc.size()) = vc;
-    return schur.expand(y, vt);
-  }
-  Eigen::MatrixXd S;  // condensed onto the tangential contact dofs
-  Eigen::MatrixXd Gz;  // d f_z / d v_c times d: the normal forces are affine in v_c
-  Eigen::MatrixXd Gzt;  // Gz row of each tangential dof's node
+  fem::SparseMatrix A;        // M + d C + d^2 K
+  detail::SchurFactor schur;  // over [bulk, face], the face last
+  // For one set of open contact nodes (rebuilt from the Schur complement when the
+  // set changes; the factorization does not depend on it):
+  std::string open_key;
+  Eigen::MatrixXd S;    // Schur complement on the face unknowns x (tangential; open z)
+  Eigen::MatrixXd Gz;   // per contact node: d f_z = Gz x - g_z (zero rows for open nodes)
+  Eigen::MatrixXd Gzt;  // the Gz row of each unknown's node (zero for open z)
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;  // of S - d J at the last Newton iterate
   bool lu_valid = false;
   long used = 0;
@@ -123,6 +80,7 @@ ImplicitIntegrator::ImplicitIntegrator(const BlockModel& block, const Relaxation
   M_ = block.mass();
   open_.assign(block.contact().nodes.size(), 0);
   for (std::size_t i = 0; i < open_.size(); ++i) open_[i] = relaxed.state[i] == 'o';
+  setupFace();
   classify();
   const int ndof = block.numDofs();
   q_ = relaxed.u;
@@ -138,32 +96,60 @@ ImplicitIntegrator::ImplicitIntegrator(const BlockModel& block, const Relaxation
 
 ImplicitIntegrator::~ImplicitIntegrator() = default;
 
-void ImplicitIntegrator::classify() {
+void ImplicitIntegrator::setupFace() {
+  // The face: every contact node's tangential dofs (those the symmetry face does
+  // not fix) and its u_z. It trails the factorization whatever the contact state.
   const int ndof = block_.numDofs();
   const auto& mask = block_.constraintMask();
-  std::vector<char> kind(ndof, 'b');  // b bulk, c tangential contact, k known
-  for (int d = 0; d < ndof; ++d)
-    if (mask[d]) kind[d] = 'k';
   const auto& c = block_.contact();
-  std::vector<int> node_of_dof(ndof, -1);
-  for (std::size_t i = 0; i < c.nodes.size(); ++i) {
-    const int n = c.nodes[i];
-    if (!open_[i]) kind[3 * n + 2] = 'k';
-    for (int k = 0; k < 2; ++k) {
-      if (kind[3 * n + k] != 'k') kind[3 * n + k] = 'c';
-      node_of_dof[3 * n + k] = int(i);
-    }
-  }
-  known_.clear();
-  bulk_.clear();
-  tang_.clear();
-  tang_node_.clear();
+  const int nn = int(c.nodes.size());
+  face_.clear();
+  face_node_.clear();
+  tslot_face_.assign(2 * nn, -1);
+  zface_.assign(nn, -1);
   where_.assign(ndof, 0);
-  for (int d = 0; d < ndof; ++d) {
-    if (kind[d] == 'k') known_.push_back(d);
-    else if (kind[d] == 'b') { where_[d] = int(bulk_.size()); bulk_.push_back(d); }
-    else { where_[d] = -1 - int(tang_.size()); tang_.push_back(d); tang_node_.push_back(node_of_dof[d]); }
+  std::vector<char> on_face(ndof, 0);
+  for (int i = 0; i < nn; ++i)
+    for (int k = 0; k < 2; ++k) {
+      const int dof = 3 * c.nodes[i] + k;
+      if (mask[dof]) continue;
+      tslot_face_[2 * i + k] = int(face_.size());
+      face_.push_back(dof);
+      face_node_.push_back(i);
+      on_face[dof] = 1;
+    }
+  for (int i = 0; i < nn; ++i) {
+    const int dof = 3 * c.nodes[i] + 2;
+    zface_[i] = int(face_.size());
+    face_.push_back(dof);
+    face_node_.push_back(i);
+    on_face[dof] = 1;
   }
+  bulk_.clear();
+  for (int d = 0; d < ndof; ++d)
+    if (!mask[d] && !on_face[d]) { where_[d] = int(bulk_.size()); bulk_.push_back(d); }
+  for (std::size_t j = 0; j < face_.size(); ++j) where_[face_[j]] = -1 - int(j);
+}
+
+void ImplicitIntegrator::classify() {
+  // Known velocities: plate y, symmetry x, u_z of closed contact nodes. The face
+  // unknowns x: the tangential dofs and u_z of the open nodes.
+  const int ndof = block_.numDofs();
+  const auto& mask = block_.constraintMask();
+  known_.clear();
+  for (int d = 0; d < ndof; ++d)
+    if (mask[d]) known_.push_back(d);
+  for (std::size_t i = 0; i < open_.size(); ++i)
+    if (!open_[i]) known_.push_back(face_[zface_[i]]);
+  xface_.clear();
+  xslot_.assign(face_.size(), -1);
+  for (std::size_t j = 0; j < face_.size(); ++j) {
+    const bool z = int(j) == zface_[face_node_[j]];
+    if (z && !open_[face_node_[j]]) continue;
+    xslot_[j] = int(xface_.size());
+    xface_.push_back(int(j));
+  }
+  open_key_.assign(open_.begin(), open_.end());
 }
 
 double ImplicitIntegrator::quantize(double h) const {
@@ -174,131 +160,91 @@ double ImplicitIntegrator::quantize(double h) const {
 }
 
 ImplicitIntegrator::Factor& ImplicitIntegrator::factor(double d) {
-  // Keyed by the open contact nodes too: the same nodes open and close again in
-  // every bulk slip, and their factorizations are worth keeping.
-  const std::pair<std::string, int> key{
-      std::string(open_.begin(), open_.end()),
-      static_cast<int>(std::lround(opt_.rungs * std::log2(d / (trbdf2::d_over_h * h_ref_))))};
+  const int key =
+      static_cast<int>(std::lround(opt_.rungs * std::log2(d / (trbdf2::d_over_h * h_ref_))));
   auto it = cache_.find(key);
+  Factor* f = nullptr;
   if (it != cache_.end()) {
-    it->second->used = ++use_clock_;
-    return *it->second;
-  }
-  if (static_cast<int>(cache_.size()) >= opt_.cache) {  // evict the least recently used
-    auto lru = cache_.begin();
-    for (auto j = cache_.begin(); j != cache_.end(); ++j)
-      if (j->second->used < lru->second->used) lru = j;
-    cache_.erase(lru);
-  }
-  const double t0 = now();
-  auto f = std::make_unique<Factor>();
-  f->d = d;
-  fem::SparseMatrix Md(M_.size(), M_.size());
-  Md.reserve(Eigen::VectorXi::Constant(M_.size(), 1));
-  for (int i = 0; i < M_.size(); ++i) Md.insert(i, i) = M_[i];
-  f->A = Md + d * C_ + (d * d) * K_;
-  const int ndof = block_.numDofs(), nb = int(bulk_.size()), nc = int(tang_.size());
-  std::vector<int> bmap(ndof, -1), cmap(ndof, -1);
-  for (int i = 0; i < nb; ++i) bmap[bulk_[i]] = i;
-  for (int i = 0; i < nc; ++i) cmap[tang_[i]] = i;
-  f->Abc = detail::submatrix(f->A, bmap, nb, cmap, nc);
-  const auto& cn = block_.contact().nodes;
-  const int nz = int(cn.size());
-  if (opt_.linear_solver == "cholmod") {
-    // One factorization of [b, c, z_closed]: the Schur complement of b gives S
-    // (the c block) and Gz (the z-c block) at once.
-    std::vector<int> tmap(ndof, -1);
-    auto& zrow = f->zrow;
-    for (int i = 0; i < nb; ++i) tmap[bulk_[i]] = i;
-    for (int i = 0; i < nc; ++i) tmap[tang_[i]] = nb + i;
-    int nt = nc;
-    for (int i = 0; i < nz; ++i)
-      if (!open_[i]) { tmap[3 * cn[i] + 2] = nb + nt++; zrow.push_back(i); }
-    const int n = nb + nt;
-    f->use_schur = true;
-    if (!f->schur.compute(detail::submatrix(f->A, tmap, n, tmap, n), nb))
-      throw std::runtime_error("implicit: the iteration matrix is not positive definite");
-    const Eigen::MatrixXd& Sf = f->schur.schur();
-    f->S = Sf.topLeftCorner(nc, nc);
-    f->Gz = Eigen::MatrixXd::Zero(nz, nc);
-    for (std::size_t k = 0; k < zrow.size(); ++k) f->Gz.row(zrow[k]) = Sf.block(nc + k, 0, 1, nc);
+    f = it->second.get();
   } else {
-    f->Abb.compute(detail::submatrix(f->A, bmap, nb, bmap, nb), false);
-    if (!f->Abb.ok()) throw std::runtime_error("implicit: A_bb is not positive definite");
-    const Eigen::MatrixXd Acc = Eigen::MatrixXd(detail::submatrix(f->A, cmap, nc, cmap, nc));
-    const Eigen::MatrixXd X = f->Abb.solve(Eigen::MatrixXd(f->Abc));  // the dominant cost
-    f->S = Acc - Eigen::MatrixXd(f->Abc.transpose() * X);
-    // Normal reactions f_z = (A_z. v - b0_z) / d of the closed contact nodes, with
-    // v_b = A_bb^-1 (b_b - A_bc v_c): their v_c part is (A_zc - A_zb X) v_c / d.
-    std::vector<int> zmap(ndof, -1);
-    for (int i = 0; i < nz; ++i)
-      if (!open_[i]) zmap[3 * cn[i] + 2] = i;
-    f->Gz = Eigen::MatrixXd(detail::submatrix(f->A, zmap, nz, cmap, nc)) -
-            Eigen::MatrixXd(detail::submatrix(f->A, zmap, nz, bmap, nb)) * X;
+    if (static_cast<int>(cache_.size()) >= opt_.cache) {  // evict the least recently used
+      auto lru = cache_.begin();
+      for (auto j = cache_.begin(); j != cache_.end(); ++j)
+        if (j->second->used < lru->second->used) lru = j;
+      cache_.erase(lru);
+    }
+    const double t0 = now();
+    auto nf = std::make_unique<Factor>();
+    nf->d = d;
+    fem::SparseMatrix Md(M_.size(), M_.size());
+    Md.reserve(Eigen::VectorXi::Constant(M_.size(), 1));
+    for (int i = 0; i < M_.size(); ++i) Md.insert(i, i) = M_[i];
+    nf->A = Md + d * C_ + (d * d) * K_;
+    const int nb = int(bulk_.size()), n = nb + int(face_.size());
+    std::vector<int> tmap(block_.numDofs(), -1);
+    for (int i = 0; i < nb; ++i) tmap[bulk_[i]] = i;
+    for (std::size_t j = 0; j < face_.size(); ++j) tmap[face_[j]] = nb + int(j);
+    if (!nf->schur.compute(detail::submatrix(nf->A, tmap, n, tmap, n), nb))
+      throw std::runtime_error("implicit: the iteration matrix is not positive definite");
+    ++stats_.factorizations;
+    stats_.t_factor += now() - t0;
+    f = nf.get();
+    cache_[key] = std::move(nf);
   }
-  // Gz expanded to one row per tangential dof, for the Newton Jacobian.
-  f->Gzt.resize(nc, nc);
-  for (int a = 0; a < nc; ++a) f->Gzt.row(a) = f->Gz.row(tang_node_[a]);
   f->used = ++use_clock_;
-  ++stats_.factorizations;
-  stats_.t_factor += now() - t0;
-  auto& ref = *f;
-  cache_[key] = std::move(f);
-  return ref;
+  if (f->open_key != open_key_) {
+    // The face system for this contact state, cut out of the Schur complement.
+    const Eigen::MatrixXd& Sf = f->schur.schur();
+    const int nx = int(xface_.size()), nn = int(open_.size());
+    f->S = Sf(xface_, xface_);
+    f->Gz = Eigen::MatrixXd::Zero(nn, nx);
+    for (int i = 0; i < nn; ++i)
+      if (!open_[i]) f->Gz.row(i) = Sf(zface_[i], xface_);
+    f->Gzt = Eigen::MatrixXd::Zero(nx, nx);
+    for (int a = 0; a < nx; ++a)
+      if (xface_[a] != zface_[face_node_[xface_[a]]]) f->Gzt.row(a) = f->Gz.row(face_node_[xface_[a]]);
+    f->open_key = open_key_;
+    f->lu_valid = false;
+  }
+  return *f;
 }
 
 bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
                                     const Eigen::VectorXd& vbase, double ts, Stage& out) {
   Factor& F = factor(d);
   const auto& law = block_.law();
-  const auto& c = block_.contact();
   const auto& mask = block_.constraintMask();
-  const int nb = int(bulk_.size()), nc = int(tang_.size());
-  // Known velocities land the known dofs where they must be: q = q_base + d v.
+  const int nb = int(bulk_.size()), nt = int(face_.size()), nx = int(xface_.size());
+  const int nn = int(open_.size());
+  // Known velocities land the known dofs where they must be: q = q_base + d v
+  // (closed contact: u_z = 0). Every stage velocity is vk + w, w = 0 on them.
   Eigen::VectorXd vk = Eigen::VectorXd::Zero(q_.size());
   const double U = drive_.displacement(ts);
-  for (int k : known_) vk[k] = ((mask[k] == 1 ? U : 0.0) - qbase[k]) / d;  // contact z: 0
-  // b = M v_base + d (f_p - K q_base) - A v_known, on the free dofs.
-  const Eigen::VectorXd bfull_raw = M_.cwiseProduct(vbase) + d * (block_.pressureForce() - K_ * qbase);
-  const Eigen::VectorXd bfull = bfull_raw - F.A * vk;
-  Eigen::VectorXd bb(nb), bc(nc);
-  for (int i = 0; i < nb; ++i) bb[i] = bfull[bulk_[i]];
-  for (int i = 0; i < nc; ++i) bc[i] = bfull[tang_[i]];
-  const int nn = int(c.nodes.size());
-  // The condensed right-hand side g, and the normal forces as an affine function
-  // of v_c: fz = fz0 + Gz v_c / d (closed nodes).
-  Eigen::VectorXd g, y, fz0 = Eigen::VectorXd::Zero(nn);
-  if (F.use_schur) {
-    const int nzc = int(F.zrow.size());
-    Eigen::VectorXd r(nb + nc + nzc);
-    r << bb, bc, Eigen::VectorXd::Zero(nzc);
-    for (int k = 0; k < nzc; ++k) r[nb + nc + k] = bfull[3 * c.nodes[F.zrow[k]] + 2];
-    const Eigen::VectorXd gt = F.schur.condense(r, y);  // y: the forward solve, for expand()
-    g = gt.head(nc);
-    for (int k = 0; k < nzc; ++k) fz0[F.zrow[k]] = -gt[nc + k] / d;
-  } else {
-    y = F.solveB(bb);
-    g = bc - F.Abc.transpose() * y;
-    Eigen::VectorXd w = vk;
-    for (int i = 0; i < nb; ++i) w[bulk_[i]] = y[i];
-    const Eigen::VectorXd Aw = F.A * w;
-    for (int i = 0; i < nn; ++i) {
-      const int z = 3 * c.nodes[i] + 2;
-      if (!open_[i]) fz0[i] = (Aw[z] - bfull_raw[z]) / d;
-    }
-  }
+  for (int k : known_) vk[k] = ((mask[k] == 1 ? U : 0.0) - qbase[k]) / d;
+  // b = M v_base + d (f_p - K q_base) - A v_known.
+  const Eigen::VectorXd bfull =
+      M_.cwiseProduct(vbase) + d * (block_.pressureForce() - K_ * qbase) - F.A * vk;
+  Eigen::VectorXd r(nb + nt), y;
+  for (int i = 0; i < nb; ++i) r[i] = bfull[bulk_[i]];
+  for (int j = 0; j < nt; ++j) r[nb + j] = bfull[face_[j]];
+  const Eigen::VectorXd gt = F.schur.condense(r, y);  // y: the forward solve, for expand()
+  Eigen::VectorXd g(nx);
+  for (int a = 0; a < nx; ++a) g[a] = gt[xface_[a]];
+  // Normal forces of the closed nodes, affine in x: f_z = fz0 + Gz x / d.
+  Eigen::VectorXd fz0 = Eigen::VectorXd::Zero(nn);
+  for (int i = 0; i < nn; ++i)
+    if (!open_[i]) fz0[i] = -gt[zface_[i]] / d;
 
-  // Semismooth Newton on H(v_c) = S v_c - d F(v_c) - g.
-  Eigen::VectorXd vc(nc);
-  for (int i = 0; i < nc; ++i) vc[i] = out.v[tang_[i]];
+  // Semismooth Newton on H(x) = S x - d F(x) - g.
+  Eigen::VectorXd vc(nx);
+  for (int a = 0; a < nx; ++a) vc[a] = out.v[face_[xface_[a]]];
+  std::vector<int> tslot(2 * nn, -1);  // (node, k) -> index in x
+  for (int i = 0; i < 2 * nn; ++i)
+    if (tslot_face_[i] >= 0) tslot[i] = xslot_[tslot_face_[i]];
   auto nodeVelocity = [&](const Eigen::VectorXd& x, int i) {
-    const int n = c.nodes[i];
     Eigen::Vector2d w;
-    for (int k = 0; k < 2; ++k) {
-      const int dof = 3 * n + k;
-      w[k] = where_[dof] < 0 ? x[-1 - where_[dof]] : 0.0;  // symmetry x is known zero
-    }
-    return w;
+    for (int k = 0; k < 2; ++k) w[k] = tslot[2 * i + k] >= 0 ? x[tslot[2 * i + k]] : 0.0;
+    return w;  // symmetry x is known zero
   };
   Eigen::VectorXd fzu(nn);
   auto normalForces = [&](const Eigen::VectorXd& x) {
@@ -306,8 +252,7 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
     for (int i = 0; i < nn; ++i)
       if (open_[i]) fzu[i] = 0;
   };
-  std::vector<int> tslot(2 * nn, -1);  // (node, k) -> tangential index
-  for (int i = 0; i < nc; ++i) tslot[2 * tang_node_[i] + (tang_[i] % 3)] = i;
+  const int nc = nx;
   // The Jacobian's friction part, kept from the last residual evaluation and
   // assembled only when the LU is refreshed: dF_i/dv_i per node and F_i/f_z per
   // tangential dof (F is proportional to f_z, which depends on every v_c through Gz).
@@ -387,7 +332,7 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
         continue;
       }
       const double scale = V + vc.cwiseAbs().maxCoeff();
-      converged = (step == 1.0 && dv.cwiseAbs().maxCoeff() <= 1e-11 * scale) || phit == 0.0;
+      converged = (step == 1.0 && dv.cwiseAbs().maxCoeff() <= opt_.newton_tol * scale) || phit == 0.0;
       if (!converged && phit > 0.09 * phi) F.lu_valid = false;  // slow: refresh the LU
       vc.swap(vt);
       H.swap(Ht);
@@ -397,11 +342,12 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
     }
     stats_.t_newton += now() - tn;
     if (!converged) return false;
-    // The normal forces this velocity implies; repeat until they agree.
-    const Eigen::VectorXd vb = F.use_schur ? F.expand(y, vc) : F.solveB(bb - F.Abc * vc);
+    Eigen::VectorXd wt = Eigen::VectorXd::Zero(nt);
+    for (int a = 0; a < nx; ++a) wt[xface_[a]] = vc[a];
+    const Eigen::VectorXd vb = F.schur.expand(y, wt);
     out.v = vk;
     for (int i = 0; i < nb; ++i) out.v[bulk_[i]] = vb[i];
-    for (int i = 0; i < nc; ++i) out.v[tang_[i]] = vc[i];
+    for (int a = 0; a < nx; ++a) out.v[face_[xface_[a]]] = vc[a];
     out.q = qbase + d * out.v;
     out.a = (out.v - vbase) / d;
     const Eigen::VectorXd R = block_.pressureForce() - K_ * out.q - C_ * out.v;
@@ -411,31 +357,31 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
     return out.v.allFinite();
   }
 }
+
 double ImplicitIntegrator::errorNorm(double h, double d, const Stage& s0, const Stage& sg,
                                      const Stage& s1) {
   Factor& F = factor(d);
-  const int ndof = block_.numDofs(), nb = int(bulk_.size()), nc = int(tang_.size());
+  const int ndof = block_.numDofs(), nb = int(bulk_.size()), nt = int(face_.size());
+  const int nx = int(xface_.size());
   Eigen::VectorXd rq(ndof), rv(ndof);
   for (int i = 0; i < ndof; ++i) {
     rq[i] = trbdf2::errorFromSlopes(h, s0.v[i], sg.v[i], s1.v[i]);
     rv[i] = trbdf2::errorFromSlopes(h, s0.a[i], sg.a[i], s1.a[i]);
   }
   for (int k : known_) rq[k] = rv[k] = 0;
-  // Filter through (I - d J)^-1: (A - d J_F) e_v = M r_v - d K r_q on the free dofs.
+  // Filter through (I - d J)^-1: (A - d J_F) e_v = M r_v - d K r_q on the free
+  // dofs (the closed contact holds: e = 0 there).
   const Eigen::VectorXd rhs = M_.cwiseProduct(rv) - d * (K_ * rq);
-  Eigen::VectorXd rb(nb), rc(nc);
-  for (int i = 0; i < nb; ++i) rb[i] = rhs[bulk_[i]];
-  for (int i = 0; i < nc; ++i) rc[i] = rhs[tang_[i]];
-  Eigen::VectorXd ec, eb;
-  if (F.use_schur) {  // the error's z components are zero: the contact holds
-    Eigen::VectorXd r = Eigen::VectorXd::Zero(nb + nc + Eigen::Index(F.zrow.size())), y;
-    r << rb, rc, Eigen::VectorXd::Zero(Eigen::Index(F.zrow.size()));
-    ec = F.lu.solve(F.schur.condense(r, y).head(nc));
-    eb = F.expand(y, ec);
-  } else {
-    ec = F.lu.solve(rc - F.Abc.transpose() * F.solveB(rb));
-    eb = F.solveB(rb - F.Abc * ec);
-  }
+  Eigen::VectorXd r(nb + nt), y;
+  for (int i = 0; i < nb; ++i) r[i] = rhs[bulk_[i]];
+  for (int j = 0; j < nt; ++j) r[nb + j] = rhs[face_[j]];
+  const Eigen::VectorXd gt = F.schur.condense(r, y);
+  Eigen::VectorXd gx(nx);
+  for (int a = 0; a < nx; ++a) gx[a] = gt[xface_[a]];
+  const Eigen::VectorXd ex = F.lu.solve(gx);
+  Eigen::VectorXd et = Eigen::VectorXd::Zero(nt);
+  for (int a = 0; a < nx; ++a) et[xface_[a]] = ex[a];
+  const Eigen::VectorXd eb = F.schur.expand(y, et);
   const auto& ld = block_.loading();
   const auto& mat = block_.bulk().material();
   const double atol_v = opt_.tol * ld.V, atol_q = opt_.tol * ld.V * mat.etaT() / mat.E1();
@@ -446,7 +392,7 @@ double ImplicitIntegrator::errorNorm(double h, double d, const Stage& s0, const 
     err = std::max(err, std::abs(ev) / (atol_v + opt_.tol * std::abs(s1.v[dof])));
   };
   for (int i = 0; i < nb; ++i) account(bulk_[i], eb[i]);
-  for (int i = 0; i < nc; ++i) account(tang_[i], ec[i]);
+  for (int a = 0; a < nx; ++a) account(face_[xface_[a]], ex[a]);
   return std::isfinite(err) ? err : INFINITY;
 }
 

@@ -46,7 +46,7 @@ struct ImplicitOptions {
   double t_ramp = -1;     ///< plate acceleration time; < 0: eta_t / E1
   int cache = 48;         ///< factorizations kept (one per step size)
   int rungs = 2;          ///< step-size ladder 2^(k/rungs): rungs per doubling
-  std::string linear_solver = "cholmod";  ///< A_bb: "cholmod" (supernodal) or "ldlt" (Eigen simplicial)
+  double newton_tol = 1e-11;  ///< Newton stops at a full step below this x (V + max|v|)
   void validate() const;
 };
 
@@ -87,19 +87,25 @@ class ImplicitIntegrator : public Integrator {
                   Stage& out);
   double errorNorm(double h, double d, const Stage& s0, const Stage& sg, const Stage& s1);
   double quantize(double h) const;
-  void classify();  // dof classes from the open/closed contact nodes
+  void setupFace();  // bulk and face dofs (fixed for the run)
+  void classify();   // known dofs and face unknowns from the open/closed contact nodes
 
   const BlockModel& block_;
   ImplicitOptions opt_;
   PlateDrive drive_;
   fem::SparseMatrix K_, C_;
   Eigen::VectorXd M_;
-  // dof classes: known (plate y, symmetry x, contact z) and free (bulk b, contact tangential c)
-  std::vector<int> known_, bulk_, tang_;   // dof lists
-  std::vector<int> where_;                 // dof -> index in bulk_ (>= 0) or -1 - index in tang_
-  std::vector<int> tang_node_;             // tangential dof -> contact node index
-  std::vector<char> open_;                 // per contact node
-  std::map<std::pair<std::string, int>, std::unique_ptr<Factor>> cache_;  // by open set, step index
+  // dof classes: bulk (free, off the face), face (contact tangential and u_z, last
+  // in the factorization), known (plate y, symmetry x, u_z of closed contact)
+  std::vector<int> known_, bulk_, face_;
+  std::vector<int> where_;       // dof -> index in bulk_ (>= 0) or -1 - index in face_
+  std::vector<int> face_node_;   // face dof -> contact node index
+  std::vector<int> tslot_face_;  // (contact node, k) -> face index of its tangential dof, or -1
+  std::vector<int> zface_;       // contact node -> face index of its u_z
+  std::vector<int> xface_, xslot_;  // face unknowns x -> face index; face index -> x or -1
+  std::vector<char> open_;       // per contact node
+  std::string open_key_;         // open_ as a string, to know when the face system changes
+  std::map<int, std::unique_ptr<Factor>> cache_;  // by step-size rung
   long use_clock_ = 0;
   StepController ctl_;
   double t_ = 0, h_ = 0, h_last_ = 0, h_ref_ = 0;
