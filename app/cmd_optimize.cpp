@@ -67,6 +67,8 @@ class OptimizeCommand : public Command {
     r.add("verify", "verify-tol", &vo_.tol, "FEM: |mu_M - target| accepted", "-");
     r.add("verify", "max-evaluations", &vo_.max_evaluations, "FEM runs at most");
     r.add("verify", "dx", &dx_, "FEM mesh size at the contact face", "length");
+    r.add("verify", "error-dx", &error_dx_,
+          "FEM error bar: the final design again at this dx (0: none; default 3/4 dx)", "length");
     r.add("verify", "cycles", &cycles_, "FEM: stop after this many bulk slips (periodic stops first)");
     r.add("verify", "cache-dir", &cache_dir_, "where FEM runs are cached (a sweep directory)");
     r.add("output", "out", &out_, "design JSON");
@@ -90,6 +92,7 @@ class OptimizeCommand : public Command {
     require("alpha", p_.alpha, Range{0.0, 1.0, false, true});
     vo_.validate();
     require("dx", dx_, Range{0.0, p_.block.H / 2, false, true});
+    require("error-dx", error_dx_, Range{0.0, p_.block.H / 2, true, true});
     require("cycles", cycles_ >= 1, "must be >= 1");
     if (verify_) {  // pillars the FEM mesh can resolve
       if (!reg_->given("min-pillar")) p_.bounds.min_pillar = std::max(p_.bounds.min_pillar, 2 * dx_);
@@ -144,6 +147,19 @@ class OptimizeCommand : public Command {
         std::cerr << "groove optimize: " << message << "\n";
         return kExitFailure;
       }
+      if (error_dx_ > 0) {
+        // The error bar: the chosen design on the second mesh, Richardson with
+        // order 1 (the convergence study's conservative assumption).
+        say("FEM error estimate: the design again at dx = " + num(error_dx_).substr(0, 8));
+        CaseInputs c = caseFor(chosen.design);
+        c["dx"] = num(error_dx_);
+        const CaseResult r = cache.run(c);
+        const double ratio = std::max(dx_, error_dx_) / std::min(dx_, error_dx_);
+        const double f = error_dx_ > dx_ ? 1.0 / (ratio - 1.0) : ratio / (ratio - 1.0);
+        fem.mu_error = f * std::abs(fem.mu_fem - r.mu_M);
+        j["fem_error"] = {{"dx_second", error_dx_}, {"mu_M_second", orNull(r.mu_M)},
+                          {"order", 1}, {"run_file", r.run_file}};
+      }
     }
     const GrooveDesign& g = chosen.design;
     j["design"] = {{"nx", g.nx}, {"phi", g.phi}, {"groove_width", g.grooveWidth()},
@@ -192,8 +208,8 @@ class OptimizeCommand : public Command {
                   g.grooveWidth(), g.phi, g.depth, chosen.kappa);
       std::printf("  reduced model mu_M %.6f (search %.1f ms)\n", reducedMuM(p_, g), 1e3 * t_reduced);
       if (verify_)
-        std::printf("  FEM mu_M %.6f at dx = %.4g after %zu evaluation(s): %s\n", fem.mu_fem, dx_,
-                    history.size(), message.c_str());
+        std::printf("  FEM mu_M %.6f +- %.2g (discretisation) at dx = %.4g after %zu evaluation(s): %s\n",
+                    fem.mu_fem, fem.mu_error, dx_, history.size(), message.c_str());
       std::printf("  written: %s\n", out_.c_str());
     }
     return verify_ && !converged ? kExitFailure : 0;
@@ -233,11 +249,15 @@ class OptimizeCommand : public Command {
   }
 
   std::unique_ptr<ParamRegistry> reg_;
-  DesignProblem p_;
+  DesignProblem p_ = [] {
+    DesignProblem p;
+    p.target = 0.26;  // reachable by the FEM at the verification mesh (README)
+    return p;
+  }();
   VerifyOptions vo_;
   std::string objective_ = "contact", calibration_, cache_dir_ = "out/runs-cache";
   std::string out_ = "design.json", mesh_out_, plot_;
-  double dx_ = 1.0 / 8.0;
+  double dx_ = 1.0 / 6.0, error_dx_ = 0.125;
   int cycles_ = 8;
   bool verify_ = false, json_ = false;
 };

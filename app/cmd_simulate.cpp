@@ -45,7 +45,9 @@ class SimulateCommand : public Command {
     auto& r = *reg_;
     r.addConfigOption();
     addBlockParameters(r, loading_, design_, material_, friction_);
-    r.add("mesh", "dx", &mesh_.dx, "cell size at the contact face and plate edge", "length");
+    r.add("mesh", "dx", &mesh_.dx,
+          "cell size at the contact face and plate edge (0: the default mesh, H/8, or finer "
+          "where the pillars need two cells)", "length");
     r.add("mesh", "grading", &mesh_.grading, "cell growth ratio away from contact and plate edge",
           "-");
     r.add("mesh", "dx-max", &mesh_.dx_max, "largest graded cell (0: no cap)", "length");
@@ -102,6 +104,7 @@ class SimulateCommand : public Command {
     material_.validate();
     friction_.validate();
     loading_.validate();
+    if (mesh_.dx == 0) mesh_.dx = defaultDx(g);
     validate(g, mesh_);
     require("integrator", integrator_ == "explicit" || integrator_ == "implicit",
             "must be 'implicit' or 'explicit'");
@@ -330,7 +333,7 @@ class SimulateCommand : public Command {
   Friction friction_;
   Loading loading_;
   DesignInput design_;
-  MeshOptions mesh_{1.0 / 12.0};
+  MeshOptions mesh_{0.0};
   ExplicitOptions explicit_;
   ImplicitOptions implicit_;
   SimulationOptions sim_;

@@ -10,6 +10,7 @@
 //   [[case]] phi = 0.5                                  (one table per case)
 //   [lhs]    phi = [0, 0.75], depth = [0.1, 0.5]        ([min, max] per parameter)
 #include <toml++/toml.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -189,7 +190,12 @@ class SweepCommand : public Command {
     if (!out_.empty()) s.out = out_;
     const fs::path dir(s.out);
     require("out", !fs::exists(dir) || fs::is_directory(dir), "'" + s.out + "' is not a directory");
-    if (!fs::exists(dir)) requireWritable("out", s.out);
+    if (!fs::exists(dir)) {  // created with its parents: the nearest existing one must be writable
+      fs::path up = fs::absolute(dir).parent_path();
+      while (!fs::exists(up)) up = up.parent_path();
+      require("out", fs::is_directory(up) && access(up.c_str(), W_OK) == 0,
+              "'" + up.string() + "' is not a writable directory");
+    }
     RunCache cache(s.out);
     std::vector<std::string> keys;
     for (std::size_t i = 0; i < s.cases.size(); ++i) {

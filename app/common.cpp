@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "groove/geometry/parameter.hpp"
@@ -13,6 +14,12 @@
 namespace groove::app {
 
 const char* version() { return GROOVE_VERSION; }
+
+double defaultDx(const GrooveDesign& g) {
+  double dx = g.H / 8;
+  if (g.phi > 0) dx = std::min(dx, (g.W / g.nx - g.grooveWidth()) / 2);
+  return dx;
+}
 
 GrooveDesign DesignInput::resolve(const ParamRegistry& reg) const {
   GrooveDesign g = design;

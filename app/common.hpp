@@ -40,4 +40,8 @@ nlohmann::json toJson(const AttributeMap& m);
 
 const char* version();
 
+/// The default mesh size: H/8 (chosen from the convergence study, README), or
+/// finer where a pillar would be less than two cells wide.
+double defaultDx(const GrooveDesign& g);
+
 }  // namespace groove::app

@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
-# The main job on built-in defaults. Until the design optimizer lands this is the
-# reduced model of the default design (P_ext = 0.003, phi = 0.5, d = 0.5, n_x = 3):
-# its closed forms, and its 1D stick-slip dynamics to periodic stick-slip, with
-# the run file in out/.
+# The main job on built-in defaults: grooves for mu_M = 0.26 at P_ext = 0.003 (the
+# paper's material and block), proposed by the reduced model (alpha = 0.2) and
+# verified and corrected with the 3D FEM at dx = H/6, with an error bar from
+# dx = H/8. Writes out/design.json, out/design.msh and out/design_trace.png;
+# FEM runs are cached in out/runs-cache (a second run reuses them).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/build.sh
 mkdir -p out
-./build/app/groove theory --simulate --until-periodic --cycles 20 --out out/reduced.h5 "$@"
+./build/app/groove optimize --verify --out out/design.json --mesh-out out/design.msh \
+  --plot out/design_trace.png --cache-dir out/runs-cache "$@"
