@@ -89,10 +89,10 @@ class OptimizeCommand : public Command {
       require("calibration", !reg_->given("alpha"), "give either alpha or calibration, not both");
       p_.alpha = readAlpha(calibration_);
     }
-    require("alpha", p_.alpha, Range{0.0, 1.0, false, true});
+    require("alpha", p_.alpha, Range{0.0, 1.0, true, false});
     vo_.validate();
-    require("dx", dx_, Range{0.0, p_.block.H / 2, false, true});
-    require("error-dx", error_dx_, Range{0.0, p_.block.H / 2, true, true});
+    require("dx", dx_, Range{0.0, p_.block.H / 2, true, false});
+    require("error-dx", error_dx_, Range{0.0, p_.block.H / 2, false, false});
     require("cycles", cycles_ >= 1, "must be >= 1");
     if (verify_) {  // pillars the FEM mesh can resolve
       if (!reg_->given("min-pillar")) p_.bounds.min_pillar = std::max(p_.bounds.min_pillar, 2 * dx_);
@@ -227,7 +227,8 @@ class OptimizeCommand : public Command {
     try {
       f >> j;
     } catch (const std::exception& e) {
-      throw ParameterError("calibration", "'" + path + "' is not JSON: " + e.what());
+      throw ParameterError("calibration",
+                           "parameter 'calibration': '" + path + "' is not JSON: " + e.what());
     }
     require("calibration", j.contains("alpha") && j["alpha"].is_number(),
             "'" + path + "' has no numeric \"alpha\" (write it with groove calibrate)");

@@ -123,7 +123,7 @@ class SimulateCommand : public Command {
     sim_.analysis.v_rapid = 5.0 * loading_.V;
     sim_.analysis.validate();
     if (!out_.empty()) requireWritable("out", out_);
-    require("error-ratio", error_ratio_, Range{1.0, 4.0, false, true});
+    require("error-ratio", error_ratio_, Range{1.0, 4.0, true, false});
     require("error-order", error_order_, Range{0.25, 4.0, true, true});
     if (error_estimate_) {
       require("error-estimate", sim_.stop_when_periodic || sim_.cycles > 0,

@@ -168,6 +168,9 @@ class SweepCommand : public Command {
         ->required();
     cmd.add_option("--out", out_, "output directory (overrides sweep.out)");
     cmd.add_flag("--dry-run", dry_, "list the cases and their cache state, run nothing");
+    cmd.add_option("--shard", shard_,
+                   "K/N: run only the cases i with i mod N = K (Slurm job arrays); a final "
+                   "sweep without --shard then finds them all cached and writes the index");
     cmd.add_flag("--json", json_, "print the index as one JSON object on stdout");
   }
 
@@ -211,6 +214,18 @@ class SweepCommand : public Command {
           std::printf("%4zu %s %s\n", i, keys[i].c_str(), cache.lookup(keys[i]) ? "cached" : "to run");
       return 0;
     }
+    int shard_k = 0, shard_n = 1;
+    if (!shard_.empty()) {
+      const auto slash = shard_.find('/');
+      try {
+        require("shard", slash != std::string::npos, "must be K/N");
+        shard_k = std::stoi(shard_.substr(0, slash));
+        shard_n = std::stoi(shard_.substr(slash + 1));
+      } catch (const std::logic_error&) {
+        throw ParameterError("shard", "parameter 'shard' = '" + shard_ + "' must be K/N");
+      }
+      require("shard", shard_n >= 1 && shard_k >= 0 && shard_k < shard_n, "must be K/N with 0 <= K < N");
+    }
     fs::create_directories(dir / "runs");
     std::vector<CaseResult> results(s.cases.size());
     const auto t0 = std::chrono::steady_clock::now();
@@ -221,6 +236,10 @@ class SweepCommand : public Command {
                    results[i].S_c, results[i].message.empty() ? "" : " -- ",
                    results[i].message.c_str());
     };
+    if (shard_n > 1) {
+      for (std::size_t i = shard_k; i < s.cases.size(); i += shard_n) runCase(i);
+      return 0;  // the index is the unsharded sweep's job
+    }
     if (size == 1) {
       for (std::size_t i = 0; i < s.cases.size(); ++i) runCase(i);
     } else {
@@ -336,7 +355,7 @@ class SweepCommand : public Command {
     idx.write((dir / "index.h5").string());
   }
 
-  std::string config_, out_;
+  std::string config_, out_, shard_;
   bool dry_ = false, json_ = false;
 };
 

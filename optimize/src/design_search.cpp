@@ -18,7 +18,7 @@ void DesignBounds::validate(const GrooveDesign& b) const {
   require("min-pillar", min_pillar, openInterval(0.0, b.W));
   require("min-groove", min_groove, openInterval(0.0, b.W));
   require("min-depth", min_depth, openInterval(0.0, b.H));
-  require("max-depth", max_depth, Range{min_depth, b.H, true, false});
+  require("max-depth", max_depth, Range{min_depth, b.H, true, true});
   require("tol-lg", tol_lg, nonNegative());
   require("tol-d", tol_d, nonNegative());
   require("min-groove", min_groove + min_pillar < b.W / nx_min,
@@ -92,7 +92,7 @@ std::pair<double, double> reachable(const DesignProblem& p) {
 
 DesignResult optimizeDesign(const DesignProblem& p) {
   p.bounds.validate(p.block);
-  require("alpha", p.alpha, Range{0.0, 1.0, false, true});
+  require("alpha", p.alpha, Range{0.0, 1.0, true, false});
   require("tol", p.tol, openInterval(0.0, 0.1));
   const auto [lo, hi] = reachable(p);
   if (!(p.target >= lo && p.target <= hi)) {
