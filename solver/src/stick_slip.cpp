@@ -84,10 +84,15 @@ bool StickSlipAnalysis::periodic() const {
 
 std::optional<double> StickSlipAnalysis::meanOverLast(double BulkSlip::*field) const {
   if (events_.empty()) return std::nullopt;
-  if (!periodic()) return events_.back().*field;
+  // Periodic: the mean over the periodic cycles. Not (yet) periodic: the mean over
+  // the last periodic_cycles + 1 cycles after the first one (which starts from the
+  // relaxed state); an even count averages a period-2 alternation of the peaks,
+  // which the last peak alone would report as either of its two values.
+  int n = periodic() ? opt_.periodic_cycles : std::min(opt_.periodic_cycles + 1, cycles() - 1);
+  if (n < 1) return events_.back().*field;
   double sum = 0;
-  for (int i = cycles() - opt_.periodic_cycles; i < cycles(); ++i) sum += events_[i].*field;
-  return sum / opt_.periodic_cycles;
+  for (int i = cycles() - n; i < cycles(); ++i) sum += events_[i].*field;
+  return sum / n;
 }
 
 std::optional<double> StickSlipAnalysis::muM() const { return meanOverLast(&BulkSlip::mu_peak); }

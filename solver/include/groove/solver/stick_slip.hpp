@@ -64,8 +64,9 @@ class StickSlipAnalysis {
   double slipOnsetU() const { return current_.U; }
   /// True once the last periodic_cycles peaks agree within periodic_tol.
   bool periodic() const;
-  /// Periodic value (mean over the periodic cycles), else the last cycle's peak;
-  /// empty before the first bulk slip.
+  /// Periodic value (mean over the periodic cycles), else the mean over the last
+  /// periodic_cycles + 1 cycles after the first (the last peak while there is only
+  /// one); empty before the first bulk slip.
   std::optional<double> muM() const;
   std::optional<double> Sc() const;
   /// Largest relative spread of mu_peak over the last periodic_cycles cycles.
