@@ -131,6 +131,7 @@ class OptimizeCommand : public Command {
         FemPoint f;
         f.design = g;
         f.mu_fem = r.periodic || r.cycles > 0 ? r.mu_M : NAN;
+        f.periodic = r.periodic;
         f.run_file = r.run_file;
         f.status = r.status + (r.message.empty() ? "" : ": " + r.message);
         say("  mu_M (FEM) " + num(f.mu_fem).substr(0, 8) + " (" + r.status + ", " +
@@ -173,7 +174,8 @@ class OptimizeCommand : public Command {
     if (verify_) {
       j["converged"] = converged;
       j["message"] = message;
-      j["fem"] = {{"dx", dx_}, {"run_file", fem.run_file}, {"cache_dir", cache_dir_}};
+      j["fem"] = {{"dx", dx_}, {"run_file", fem.run_file}, {"cache_dir", cache_dir_},
+                  {"periodic", fem.periodic}};
       for (const auto& h : history)
         j["history"].push_back({{"nx", h.design.nx}, {"phi", h.design.phi}, {"depth", h.design.depth},
                                 {"mu_M_reduced", h.mu_red}, {"mu_M_fem", orNull(h.mu_fem)},
@@ -252,7 +254,7 @@ class OptimizeCommand : public Command {
   std::unique_ptr<ParamRegistry> reg_;
   DesignProblem p_ = [] {
     DesignProblem p;
-    p.target = 0.26;  // reachable by the FEM at the verification mesh (README)
+    p.target = 0.27;  // reachable by the FEM at the verification mesh (README)
     return p;
   }();
   VerifyOptions vo_;

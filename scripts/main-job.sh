@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The main job on built-in defaults: grooves for mu_M = 0.26 at P_ext = 0.003 (the
+# The main job on built-in defaults: grooves for mu_M = 0.27 at P_ext = 0.003 (the
 # paper's material and block), proposed by the reduced model (alpha = 0.2) and
 # verified and corrected with the 3D FEM at dx = H/6, with an error bar from
 # dx = H/8. Writes out/design.json, out/design.msh and out/design_trace.png;

@@ -2,6 +2,9 @@
 // D and eq. sc_ver1), its periodic regime, and its run file.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <vector>
+
 #include <cmath>
 #include <filesystem>
 
@@ -157,4 +160,49 @@ TEST(ReducedDynamics, RejectsBadOptions) {
   o = {};
   o.cycles = 0;
   EXPECT_THROW(ReducedDynamics(m, o), ParameterError);  // no bound at all
+}
+
+// The adaptive controller respects its tolerance: over the precursor growth to
+// S~ = 0.3, F_T/F_N at every accepted step of an adaptive run differs from a
+// reference with a tiny fixed step (interpolated to the same U) by less than the
+// tolerance, and a looser tolerance takes fewer steps. (Measured: 5.5e-5 at
+// tol 1e-2 and 1e-3, 2.5e-5 at 1e-4, 27 / 50 / 184 steps: the controller is
+// conservative on this smooth phase, the error sits near the reference's floor.)
+TEST(ReducedDynamics, AdaptiveStepRespectsItsTolerance) {
+  const ReducedModel m = model(0.0, 0.0);
+  auto runTo = [&](double tol, double dt) {
+    ReducedDynamicsOptions o;
+    o.elements = 50;
+    o.cycles = 0;
+    o.u_max = m.UOfStilde(0.3);
+    o.tol = tol;
+    o.dt = dt;
+    ReducedDynamics dyn(m, o);
+    std::vector<std::pair<double, double>> trace;  // (U, F_T/F_N) per accepted step
+    const auto res = dyn.run(nullptr, [&](const Sample& s, const StickSlipAnalysis&) {
+      trace.emplace_back(s.U, s.FT_FN);
+    });
+    EXPECT_TRUE(res.finished) << res.stop_reason;
+    return trace;
+  };
+  const auto ref = runTo(1e-4, 0.002);
+  auto refAt = [&](double U) {
+    auto it = std::lower_bound(ref.begin(), ref.end(), std::pair<double, double>{U, -INFINITY});
+    if (it == ref.begin()) return it->second;
+    if (it == ref.end()) return ref.back().second;
+    const auto& [u1, f1] = *(it - 1);
+    const auto& [u2, f2] = *it;
+    return f1 + (f2 - f1) * (U - u1) / (u2 - u1);
+  };
+  std::size_t last = 0;
+  for (double tol : {1e-2, 1e-3, 1e-4}) {
+    const auto trace = runTo(tol, 0.0);
+    double err = 0;
+    for (const auto& [U, f] : trace)
+      if (U > ref.front().first && U < ref.back().first) err = std::max(err, std::abs(f / refAt(U) - 1));
+    std::printf("tol %.0e: %zu steps, largest relative error of F_T/F_N %.3e\n", tol, trace.size(), err);
+    EXPECT_LT(err, tol) << "tol " << tol;
+    EXPECT_GT(trace.size(), last) << "a tighter tolerance must take more steps";
+    last = trace.size();
+  }
 }

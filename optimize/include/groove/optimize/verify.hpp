@@ -20,6 +20,7 @@ struct FemPoint {
   double mu_red = NAN;    ///< reduced-model mu_M of the design (the calibrated alpha)
   double mu_fem = NAN;    ///< FEM mu_M (NaN when the run did not reach a bulk slip)
   double mu_error = NAN;  ///< its discretisation error estimate (NaN: none)
+  bool periodic = false;  ///< the run reached periodic stick-slip (else mu_M is a mean of the last cycles)
   std::string run_file, status;
 };
 

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# The run-time-against-error benchmark, one command: the flat block (P_ext = 0.003,
+# half model) to periodic stick-slip with the explicit reference and the implicit
+# integrator on the same meshes, the implicit alone on finer and graded meshes,
+# then the table (Markdown) and the Pareto picture (PNG) of wall time against
+# the mu_M error relative to the finest mesh's (or Richardson-extrapolated) value.
+# One thread per run (OMP_NUM_THREADS=1), runs one after the other; every run is
+# cached by groove's run cache in $OUT/cache, so a second call only redraws.
+#   studies/fem/benchmark.sh [explicit dx list] [implicit-only dx list]
+#   e.g. studies/fem/benchmark.sh "0.25 0.1666666667 0.125" "0.0833333333 0.0625"
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+groove=${GROOVE:-./build/app/groove}
+out=${OUT:-out/benchmark}
+both=${1:-"0.25 0.1666666667 0.125"}
+fine=${2:-"0.0833333333 0.0625 0.0416666667"}
+mkdir -p "$out"
+export OMP_NUM_THREADS=${OMP_NUM_THREADS:-1} OPENBLAS_NUM_THREADS=${OPENBLAS_NUM_THREADS:-1}
+run() {  # name, flags...
+  local name=$1; shift
+  [ -s "$out/$name.json" ] && return 0
+  "$groove" simulate --phi 0 --cycles 8 --u-max 0.08 --out "$out/$name.h5" --json "$@" \
+    > "$out/$name.json.tmp" && mv "$out/$name.json.tmp" "$out/$name.json"
+}
+for dx in $both; do
+  run "implicit_$dx" --dx "$dx"
+  run "explicit_$dx" --dx "$dx" --integrator explicit
+done
+for dx in $fine; do
+  run "implicit_$dx" --dx "$dx"
+  run "graded_$dx" --dx "$dx" --grading 1.2 --dx-max 0.25
+done
+/usr/bin/python3 studies/fem/pareto.py "$out" --out "$out/pareto.png" > "$out/table.md"
+cat "$out/table.md"
