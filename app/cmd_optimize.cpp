@@ -210,8 +210,11 @@ class OptimizeCommand : public Command {
                   g.grooveWidth(), g.phi, g.depth, chosen.kappa);
       std::printf("  reduced model mu_M %.6f (search %.1f ms)\n", reducedMuM(p_, g), 1e3 * t_reduced);
       if (verify_)
-        std::printf("  FEM mu_M %.6f +- %.2g (discretisation) at dx = %.4g after %zu evaluation(s): %s\n",
-                    fem.mu_fem, fem.mu_error, dx_, history.size(), message.c_str());
+        std::printf("  FEM mu_M %.6f %s at dx = %.4g after %zu evaluation(s): %s\n", fem.mu_fem,
+                    std::isfinite(fem.mu_error)
+                        ? ("+- " + num(fem.mu_error).substr(0, 6) + " (discretisation)").c_str()
+                        : "(no error bar: --error-dx 0)",
+                    dx_, history.size(), message.c_str());
       std::printf("  written: %s\n", out_.c_str());
     }
     return verify_ && !converged ? kExitFailure : 0;
