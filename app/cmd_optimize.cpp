@@ -4,6 +4,7 @@
 // (optimize/verify.hpp), every FEM run through the sweep cache.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -104,9 +105,15 @@ class OptimizeCommand : public Command {
     if (!mesh_out_.empty()) requireWritable("mesh-out", mesh_out_);
     if (!plot_.empty() && verify_) requireWritable("plot", plot_);
 
-    // 2. The reduced-model design (refuses unreachable targets with the range).
+    // 2. The reduced-model design (refuses unreachable targets with the range;
+    // with --verify the FEM decides, and the loop starts from the nearest one).
     const auto t0 = std::chrono::steady_clock::now();
-    const DesignResult reduced = optimizeDesign(p_);
+    DesignProblem first = p_;
+    if (verify_) {
+      const auto [lo, hi] = reachable(p_);
+      first.target = std::clamp(p_.target, lo, hi);
+    }
+    const DesignResult reduced = optimizeDesign(first);
     const double t_reduced = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     nlohmann::json j;
     j["target"] = p_.target;

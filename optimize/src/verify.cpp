@@ -18,7 +18,9 @@ VerifyResult verifyDesign(const DesignProblem& p, const FemEvaluator& fem, const
   o.validate();
   const auto [lo, hi] = reachable(p);
   VerifyResult out;
-  double reduced_target = p.target;
+  // The FEM's offset from the reduced model is unknown before the first run: a
+  // target the reduced model cannot reach starts from the nearest one it can.
+  double reduced_target = std::clamp(p.target, lo, hi);
   double best_gap = INFINITY;
   for (int k = 0; k < o.max_evaluations; ++k) {
     DesignProblem q = p;

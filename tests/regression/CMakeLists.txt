@@ -1,0 +1,2 @@
+groove_add_test(test_optimized_designs SOURCES test_optimized_designs.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_optimized_designs groove)
