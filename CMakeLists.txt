@@ -37,15 +37,14 @@ find_package(MPI COMPONENTS CXX)                  # sweeps; optional at build ti
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
-# Version string baked into every run file and `groove --version`.
-execute_process(COMMAND git describe --always --dirty --tags
-                WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-                OUTPUT_VARIABLE GROOVE_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT GROOVE_GIT_DESCRIBE)
-  set(GROOVE_GIT_DESCRIBE "unknown")
-endif()
-set(GROOVE_VERSION_STRING "${PROJECT_VERSION}+${GROOVE_GIT_DESCRIBE}")
+# Version string baked into every run file and `groove --version`: regenerated at
+# every build (cmake/version.cmake), since the run cache keys on it.
+set(GROOVE_VERSION_CPP ${CMAKE_CURRENT_BINARY_DIR}/groove_version.cpp)
+add_custom_target(groove_version ALL
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${GROOVE_VERSION_CPP}
+          -DVERSION=${PROJECT_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${GROOVE_VERSION_CPP}
+  COMMENT "groove version")
 
 # The pipeline is the layout: geometry -> solver -> calibrate -> optimize -> app.
 option(GROOVE_GEOMETRY_ONLY "Build only the geometry layer (for working on it alone)" OFF)

@@ -7,13 +7,11 @@
 
 #include "groove/geometry/parameter.hpp"
 
-#ifndef GROOVE_VERSION
-#define GROOVE_VERSION "unknown"
-#endif
+const char* groove_version_string();  // generated at build time (cmake/version.cmake)
 
 namespace groove::app {
 
-const char* version() { return GROOVE_VERSION; }
+const char* version() { return groove_version_string(); }
 
 double defaultDx(const GrooveDesign& g) {
   double dx = g.H / 8;
