@@ -64,6 +64,9 @@ class CalibrateCommand : public Command {
           "scale of the robust loss, in units of the weighted residuals", "-");
     r.add("calibrate", "alpha-min", &opt_.alpha_min, "lower bound of alpha, > 0", "-");
     r.add("calibrate", "alpha-max", &opt_.alpha_max, "upper bound of alpha, <= 1", "-");
+    r.addFlag("calibrate", "allow-flat", &opt_.allow_kappa_free,
+              "fit data with kappa = 0 everywhere (phi = 0 or d = 0): alpha then only scales "
+              "alpha v_c H in S_c* (refused as not identifiable otherwise)");
     r.addFlag("calibrate", "per-pressure", &per_pressure_,
               "also fit one alpha per distinct P_ext (does one alpha suffice?)");
     r.add("calibrate", "curve-points", &curve_points_,

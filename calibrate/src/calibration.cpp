@@ -124,6 +124,14 @@ CalibrationResult calibrateAlpha(const std::vector<CalibrationPoint>& points, co
   require("points", points.size() >= 2,
           "need at least 2 calibration points, got " + std::to_string(points.size()));
   for (const auto& p : points) validate(p, "points");
+  const bool kappa_free = std::all_of(points.begin(), points.end(), [&](const CalibrationPoint& p) {
+    return p.phi == 0 || p.depth == 0;
+  });
+  if (kappa_free && !opt.allow_kappa_free)
+    throw NotIdentifiable(
+        "every point has kappa = 0 (phi = 0 or d = 0), where alpha does not enter kappa: the "
+        "groove model's alpha is not determined (it enters S_c* only as the product "
+        "alpha v_c H; --allow-flat fits that product anyway)");
 
   // 2. The problem: one residual block per point and fitted quantity, so that a
   // robust loss down-weights one bad measurement, not a whole point.
@@ -241,9 +249,6 @@ CalibrationResult calibrateAlpha(const std::vector<CalibrationPoint>& points, co
     res.notes.push_back("alpha = " + std::to_string(alpha) +
                         " sits on its bound: the data want it beyond [alpha-min, alpha-max], and "
                         "the interval is not meaningful there");
-  const bool kappa_free = std::all_of(points.begin(), points.end(), [&](const CalibrationPoint& p) {
-    return p.phi == 0 || p.depth == 0;
-  });
   if (kappa_free)
     res.notes.push_back("every point has kappa = 0 (phi = 0 or d = 0): alpha is fixed only through "
                         "the product alpha v_c H in S_c*, not through the kappa scaling");

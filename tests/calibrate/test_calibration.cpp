@@ -206,9 +206,10 @@ TEST(Calibration, SaturatedDataAreNotIdentifiable) {
   }
 }
 
-TEST(Calibration, FlatBlocksFixAlphaThroughTheLayerHeight) {
-  // phi = 0: kappa = 0 for every alpha, but alpha H still scales the friction drive
-  // in S_c*, so flat-block data determine alpha (given v_c), with a caveat.
+TEST(Calibration, FlatBlocksAreNotIdentifiableUnlessAskedFor) {
+  // phi = 0: kappa = 0 for every alpha, so the groove model's alpha is not
+  // determined; alpha H still scales the friction drive in S_c*, so with
+  // allow_kappa_free the product is fitted (given v_c), with a caveat.
   std::vector<CalibrationPoint> pts;
   for (double pext : {0.002, 0.003, 0.006}) {
     const ReducedModel m = model(pext, 0.0, 0.0, 0.2);
@@ -216,7 +217,15 @@ TEST(Calibration, FlatBlocksFixAlphaThroughTheLayerHeight) {
     p.pext = pext, p.mu_M = m.muM(), p.S_c = m.Sc();
     pts.push_back(p);
   }
-  const CalibrationResult r = fit(pts);
+  try {
+    fit(pts);
+    FAIL() << "a table of flat blocks must be refused as not identifiable";
+  } catch (const NotIdentifiable& e) {
+    EXPECT_NE(std::string(e.what()).find("kappa = 0"), std::string::npos) << e.what();
+  }
+  CalibrationOptions allow;
+  allow.allow_kappa_free = true;
+  const CalibrationResult r = calibrateAlpha(pts, Material{}, Friction{}, allow);
   EXPECT_NEAR(r.alpha, 0.2, 1e-8);
   ASSERT_EQ(r.notes.size(), 1u);
   EXPECT_NE(r.notes[0].find("kappa = 0"), std::string::npos);

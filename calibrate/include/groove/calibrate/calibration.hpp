@@ -9,8 +9,9 @@
 // alpha enters twice: through kappa = phi d / (alpha H) (the grooves) and through
 // the layer height alpha H in the friction drive of S_c* (also at phi = 0, where
 // it appears only as the product alpha v_c H). Flat-block data therefore fix alpha
-// too, but do not test the kappa scaling; a fit whose residuals do not change with
-// alpha (every S_c* >= 1, say) is refused as not identifiable.
+// too, but not the kappa scaling, so such data are refused as not identifiable
+// unless asked for (allow_kappa_free); so is a fit whose residuals do not change
+// with alpha (every S_c* >= 1, say).
 #include <optional>
 #include <string>
 #include <vector>
@@ -46,6 +47,9 @@ struct CalibrationOptions {
   RobustLoss loss = RobustLoss::None;
   double loss_scale = 0.02;  ///< in units of the weighted residuals
   double alpha_min = 1e-3, alpha_max = 1.0;
+  /// Fit data with kappa = 0 everywhere (alpha then only scales alpha v_c H);
+  /// refused as not identifiable otherwise.
+  bool allow_kappa_free = false;
   /// Throws ParameterError: weights, loss-scale > 0; 0 < alpha-min < alpha-max <= 1.
   void validate() const;
 };
