@@ -29,11 +29,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
-}
+std::string num(double x) { return shortest(x); }
 nlohmann::json orNull(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 class OptimizeCommand : public Command {

@@ -37,16 +37,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The shortest text that reads back as the same double.
-std::string shortest(double x) {
-  char buf[32];
-  for (int p = 6; p <= 17; ++p) {
-    std::snprintf(buf, sizeof buf, "%.*g", p, x);
-    if (std::strtod(buf, nullptr) == x) break;
-  }
-  return buf;
-}
-
 std::string valueText(const toml::node& n, const std::string& where) {
   if (auto v = n.value<bool>(); v && n.is_boolean()) return *v ? "true" : "false";
   if (n.is_integer()) return std::to_string(*n.value<long long>());

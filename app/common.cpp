@@ -3,6 +3,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 #include "groove/geometry/parameter.hpp"
@@ -12,6 +14,15 @@ const char* groove_version_string();  // generated at build time (cmake/version.
 namespace groove::app {
 
 const char* version() { return groove_version_string(); }
+
+std::string shortest(double x) {
+  char buf[32];
+  for (int p = 6; p <= 17; ++p) {
+    std::snprintf(buf, sizeof buf, "%.*g", p, x);
+    if (std::strtod(buf, nullptr) == x) break;
+  }
+  return buf;
+}
 
 double defaultDx(const GrooveDesign& g) {
   double dx = g.H / 8;

@@ -40,6 +40,9 @@ nlohmann::json toJson(const AttributeMap& m);
 
 const char* version();
 
+/// The shortest text that reads back as the same double (CLI arguments, CSV).
+std::string shortest(double x);
+
 /// The default mesh size: H/8 (chosen from the convergence study, README), or
 /// finer where a pillar would be less than two cells wide.
 double defaultDx(const GrooveDesign& g);

@@ -19,6 +19,8 @@
 #include "groove/calibrate/reduced_model.hpp"
 #include "groove/solver/run_file.hpp"
 
+#include "../app/cli_fixture.hpp"
+
 using namespace groove;
 namespace fs = std::filesystem;
 
@@ -266,37 +268,9 @@ TEST(Calibration, ErrorEstimatesWeightThePoints) {
 // `groove calibrate`
 
 namespace {
-struct Result {
-  int status;
-  std::string out, err;
-};
-
-class CalibrateCli : public ::testing::Test {
+class CalibrateCli : public Cli {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("groove_calibrate_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  Result run(const std::string& args) {
-    const std::string out = (dir_ / ".stdout").string(), err = (dir_ / ".stderr").string();
-    const std::string cmd = "cd '" + dir_.string() + "' && '" GROOVE_BINARY "' calibrate " + args +
-                            " >'" + out + "' 2>'" + err + "'";
-    const int rc = std::system(cmd.c_str());
-    Result r{WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(out), slurp(err)};
-    fs::remove(out);
-    fs::remove(err);
-    return r;
-  }
-  static std::string slurp(const fs::path& p) {
-    std::ifstream f(p);
-    return {std::istreambuf_iterator<char>(f), {}};
-  }
-  void write(const std::string& name, const std::string& text) { std::ofstream(dir_ / name) << text; }
+  Result run(const std::string& args) { return Cli::run("calibrate " + args); }
   // Nothing named a.json*, temporary files included.
   bool noOutput() const {
     for (auto& e : fs::directory_iterator(dir_))
@@ -326,7 +300,6 @@ class CalibrateCli : public ::testing::Test {
                  {"cycles", 4LL}};
     f.write((dir_ / name).string());
   }
-  fs::path dir_;
 };
 }  // namespace
 
