@@ -5,7 +5,6 @@
 #include <limits>
 #include <sstream>
 
-#include <Eigen/CholmodSupport>
 
 #include "groove/geometry/parameter.hpp"
 #include "groove/solver/schur_factor.hpp"
@@ -23,7 +22,6 @@ void ImplicitOptions::validate() const {
 }
 
 struct ImplicitIntegrator::Factor {
-  double d = 0;
   fem::SparseMatrix A;        // M + d C + d^2 K
   detail::SchurFactor schur;  // over [bulk, face], the face last
   // For one set of open contact nodes (rebuilt from the Schur complement when the
@@ -107,7 +105,6 @@ void ImplicitIntegrator::setupFace() {
   face_node_.clear();
   tslot_face_.assign(2 * nn, -1);
   zface_.assign(nn, -1);
-  where_.assign(ndof, 0);
   std::vector<char> on_face(ndof, 0);
   for (int i = 0; i < nn; ++i)
     for (int k = 0; k < 2; ++k) {
@@ -127,8 +124,7 @@ void ImplicitIntegrator::setupFace() {
   }
   bulk_.clear();
   for (int d = 0; d < ndof; ++d)
-    if (!mask[d] && !on_face[d]) { where_[d] = int(bulk_.size()); bulk_.push_back(d); }
-  for (std::size_t j = 0; j < face_.size(); ++j) where_[face_[j]] = -1 - int(j);
+    if (!mask[d] && !on_face[d]) bulk_.push_back(d);
 }
 
 void ImplicitIntegrator::classify() {
@@ -175,7 +171,6 @@ ImplicitIntegrator::Factor& ImplicitIntegrator::factor(double d) {
     }
     const double t0 = now();
     auto nf = std::make_unique<Factor>();
-    nf->d = d;
     fem::SparseMatrix Md(M_.size(), M_.size());
     Md.reserve(Eigen::VectorXi::Constant(M_.size(), 1));
     for (int i = 0; i < M_.size(); ++i) Md.insert(i, i) = M_[i];
@@ -252,7 +247,6 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
     for (int i = 0; i < nn; ++i)
       if (open_[i]) fzu[i] = 0;
   };
-  const int nc = nx;
   // The Jacobian's friction part, kept from the last residual evaluation and
   // assembled only when the LU is refreshed: dF_i/dv_i per node and F_i/f_z per
   // tangential dof (F is proportional to f_z, which depends on every v_c through Gz).
@@ -265,7 +259,7 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
     H.noalias() = F.S * x;
     H -= g;
     lin.J.resize(nn);
-    lin.w.setZero(nc);
+    lin.w.setZero(nx);
     for (int i = 0; i < nn; ++i) {
       Eigen::Vector2d Fi;
       const Eigen::Vector2d w = nodeVelocity(x, i);

@@ -7,24 +7,25 @@
 // + f_contact, for the stage velocity v. The plate, symmetry and closed-contact
 // normal dofs are known velocities; the iteration matrix A = M + d C + d^2 K is
 // constant for a given d, so it is factorized once per step size (step sizes are
-// quantized to a ladder 2^(k/rungs) and the factorizations cached) and condensed
-// onto the tangential contact dofs: S = A_cc - A_cb A_bb^-1 A_bc (dense, small).
-// The friction is solved there by a semismooth (chord) Newton with a line
+// quantized to a ladder 2^(k/rungs) and the factorizations cached) with the
+// whole contact face (tangential dofs and u_z) ordered last, which gives the
+// dense Schur complement on the face from the factor (solver/schur_factor.hpp).
+// The face unknowns are the tangential dofs and u_z of the open nodes; the
+// friction is solved there by a semismooth (chord) Newton with a line
 // search on a cached dense LU of S - d J, refreshed when convergence slows; the
 // law is piecewise linear, so with a fresh LU and the right branches one
 // iteration is exact, and in sticking phases one LU serves many steps.
 // The normal contact forces that scale the friction are implicit too: they are
-// affine in the tangential velocities (Gz = A_zc - A_zb A_bb^-1 A_bc), which
+// affine in the face unknowns (Gz: the closed u_z rows of the Schur complement), which
 // enters the Newton Jacobian (lagging them one step made the friction jump at
 // every step boundary, and the error control then held dt near 0.01). A node
-// whose normal force turns negative opens (its u_z joins the free dofs) and
-// closes again when it comes back to z = 0; the factorizations are cached by
-// the set of open nodes and the step size. The static branch of the friction uses
+// whose normal force turns negative opens (its u_z joins the face unknowns) and
+// closes again when it comes back to z = 0; only the dense face system is cut
+// anew, the factorization (cached by step size) stays. The static branch of the friction uses
 // the slope mu(v_e+)/v_e, which closes the 4e-4 jump of the paper's law at v_e
 // (a node whose balance fell into that gap had no root at any step size).
 #include <Eigen/Core>
 #include <Eigen/Dense>
-#include <Eigen/SparseCholesky>
 #include <map>
 #include <memory>
 #include <string>
@@ -98,7 +99,6 @@ class ImplicitIntegrator : public Integrator {
   // dof classes: bulk (free, off the face), face (contact tangential and u_z, last
   // in the factorization), known (plate y, symmetry x, u_z of closed contact)
   std::vector<int> known_, bulk_, face_;
-  std::vector<int> where_;       // dof -> index in bulk_ (>= 0) or -1 - index in face_
   std::vector<int> face_node_;   // face dof -> contact node index
   std::vector<int> tslot_face_;  // (contact node, k) -> face index of its tangential dof, or -1
   std::vector<int> zface_;       // contact node -> face index of its u_z
