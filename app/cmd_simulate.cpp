@@ -1,8 +1,12 @@
 // groove simulate: the 3D FEM stick-slip run (relaxation, then the push).
 #include <unistd.h>
 
+#include <csignal>
+#include <filesystem>
+
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <tuple>
 #include <cstdio>
 #include <iostream>
@@ -19,6 +23,33 @@
 
 namespace groove::app {
 namespace {
+
+// SIGINT / SIGTERM while a run with checkpoints goes: the step in progress ends,
+// a checkpoint is written and the run stops (exit status 128 + the signal).
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void onSignal(int sig) { g_signal = sig; }
+
+class SignalGuard {
+ public:
+  SignalGuard() {
+    g_signal = 0;
+    old_int_ = std::signal(SIGINT, onSignal);
+    old_term_ = std::signal(SIGTERM, onSignal);
+  }
+  ~SignalGuard() {
+    std::signal(SIGINT, old_int_);
+    std::signal(SIGTERM, old_term_);
+  }
+
+ private:
+  void (*old_int_)(int);
+  void (*old_term_)(int);
+};
+
+// Inputs that say where a run goes, not what it computes: a resume may differ in them.
+bool whereNotWhat(const std::string& k) {
+  return k == "out" || k == "json" || k == "resume" || k == "checkpoint" || k == "checkpoint-every";
+}
 
 std::vector<double> parseList(const std::string& name, const std::string& text) {
   std::vector<double> v;
@@ -82,6 +113,14 @@ class SimulateCommand : public Command {
     r.add("error", "error-order", &error_order_,
           "convergence order p assumed by the estimate |mu_h - mu_rh| / (r^p - 1)", "-");
     r.add("output", "out", &out_, "HDF5 run file (an .xdmf for ParaView is written beside it)");
+    r.add("output", "checkpoint", &checkpoint_,
+          "checkpoint file (default: the run file + .ckpt; removed when the run file is written)");
+    r.add("output", "checkpoint-every", &sim_.checkpoint_every_s,
+          "wall time between checkpoints (0: only on SIGINT / SIGTERM, which always write one "
+          "and stop the run)", "s");
+    r.add("output", "resume", &resume_,
+          "continue the run of this checkpoint (RUN.h5 or RUN.h5.ckpt); every other input must "
+          "be the checkpoint's");
     r.add("output", "snapshot-u", &snapshots_,
           "field snapshots at these plate displacements U [length], comma separated");
     r.add("output", "snapshot-every", &sim_.snapshot_every,
@@ -92,9 +131,34 @@ class SimulateCommand : public Command {
   void setQuiet(bool q) override { quiet_ = q; }
 
   AttributeMap resolve() override {
-    if (!resolved_) validateAll();
+    if (!resolved_) {
+      validateAll();
+      if (resume_state_) checkResume(parameterAttributes(*reg_));
+    }
     resolved_ = true;
     return parameterAttributes(*reg_);
+  }
+
+  // A resume continues the same run: every input that changes what is computed
+  // (the code version included) must be the checkpoint's.
+  void checkResume(const AttributeMap& now) const {
+    const AttributeMap& then = resume_state_->parameters;
+    auto text = [](const Attribute& a) {
+      return std::visit([](const auto& x) {
+        std::ostringstream s;
+        s.precision(17);
+        s << x;
+        return s.str();
+      }, a);
+    };
+    for (const auto& [k, v] : now) {
+      if (whereNotWhat(k)) continue;
+      auto it = then.find(k);
+      if (it == then.end() || it->second != v)
+        throw ParameterError("resume", "parameter 'resume': the checkpoint '" + ckpt_path_ + "' has " + k + " = " +
+                                           (it == then.end() ? std::string("(none)") : text(it->second)) +
+                                           ", this run " + text(v) + " (resume with the inputs of the run)");
+    }
   }
 
   void validateAll() {
@@ -122,7 +186,15 @@ class SimulateCommand : public Command {
     sim_.stop_when_periodic = !no_periodic_stop_;
     sim_.analysis.v_rapid = 5.0 * loading_.V;
     sim_.analysis.validate();
+    require("checkpoint-every", sim_.checkpoint_every_s, nonNegative());
+    if (!resume_.empty()) {
+      ckpt_path_ = resume_.size() > 5 && resume_.substr(resume_.size() - 5) == ".ckpt" ? resume_ : resume_ + ".ckpt";
+      if (out_.empty()) out_ = ckpt_path_.substr(0, ckpt_path_.size() - 5);
+      resume_state_ = std::make_unique<StateArchive>(StateArchive::read(ckpt_path_, "resume"));
+    }
     if (!out_.empty()) requireWritable("out", out_);
+    if (checkpoint_.empty() && !out_.empty()) checkpoint_ = resume_.empty() ? out_ + ".ckpt" : ckpt_path_;
+    if (!checkpoint_.empty()) requireWritable("checkpoint", checkpoint_);
     require("error-ratio", error_ratio_, Range{1.0, 4.0, true, false});
     require("error-order", error_order_, Range{0.25, 4.0, true, true});
     if (error_estimate_) {
@@ -212,8 +284,28 @@ class SimulateCommand : public Command {
                    s.FT_FN, s.S_tilde, steps / el,
                    eta >= 0 ? (std::to_string(int(eta)) + " s").c_str() : "-");
     };
-    const SimulationResult res = runStickSlip(block, in, sim_, analysis, out_.empty() ? nullptr : &runfile, progress);
+    sim_.checkpoint_path = checkpoint_;
+    sim_.checkpoint_parameters = parameterAttributes(*reg_);
+    sim_.resume = resume_state_.get();
+    if (resume_state_) say("resuming from " + ckpt_path_);
+    std::optional<SignalGuard> signals;
+    if (!checkpoint_.empty()) {
+      signals.emplace();
+      sim_.stop_request = &g_signal;
+    }
+    SimulationResult res;
+    try {
+      res = runStickSlip(block, in, sim_, analysis, out_.empty() ? nullptr : &runfile, progress);
+    } catch (const std::runtime_error& e) {
+      if (!resume_state_) throw;
+      throw ParameterError("resume", std::string("parameter 'resume': ") + e.what());
+    }
     if (tty) std::fprintf(stderr, "\n");
+    if (res.interrupted) {
+      std::fprintf(stderr, "groove simulate: %s; continue with --resume %s\n", res.stop_reason.c_str(),
+                   checkpoint_.c_str());
+      return 128 + int(g_signal);
+    }
 
     // 4. The error estimate from the second mesh (Richardson with order p).
     double mu_err = NAN, sc_err = NAN, mu2 = NAN, sc2 = NAN;
@@ -308,6 +400,10 @@ class SimulateCommand : public Command {
       runfile.write(out_);
       j["out"] = out_;
     }
+    if (!checkpoint_.empty()) {  // the run file holds everything now
+      std::error_code ec;
+      std::filesystem::remove(checkpoint_, ec);
+    }
     if (json_) std::cout << j.dump(2) << "\n";
     else if (!quiet_) {
       std::printf("%s after %ld steps, %.1f s: cycles %d, periodic %s, mu_M %s, S_c %s\n",
@@ -340,7 +436,8 @@ class SimulateCommand : public Command {
   bool full_ = false, quiet_ = false, resolved_ = false, error_estimate_ = false;
   double error_ratio_ = 1.5, error_order_ = 1.0;
   MeshOptions second_;
-  std::string integrator_ = "implicit", out_, snapshots_;
+  std::string integrator_ = "implicit", out_, snapshots_, checkpoint_, resume_, ckpt_path_;
+  std::unique_ptr<StateArchive> resume_state_;
   int max_steps_ = 0;
   bool json_ = false, no_periodic_stop_ = false;
 };

@@ -227,11 +227,20 @@ class SweepCommand : public Command {
                    results[i].message.c_str());
     };
     if (shard_n > 1) {
-      for (std::size_t i = shard_k; i < s.cases.size(); i += shard_n) runCase(i);
+      for (std::size_t i = shard_k; i < s.cases.size(); i += shard_n) {
+        runCase(i);
+        if (results[i].status == "interrupted") return 130;
+      }
       return 0;  // the index is the unsharded sweep's job
     }
     if (size == 1) {
-      for (std::size_t i = 0; i < s.cases.size(); ++i) runCase(i);
+      for (std::size_t i = 0; i < s.cases.size(); ++i) {
+        runCase(i);
+        if (results[i].status == "interrupted") {  // SIGINT / SIGTERM: stop, start again to go on
+          std::fprintf(stderr, "sweep: interrupted; the same command continues it\n");
+          return 130;
+        }
+      }
     } else {
 #ifdef GROOVE_HAVE_MPI
       masterWorker(rank, size, s.cases.size(), runCase);

@@ -29,7 +29,9 @@ std::string fnv1a64(const std::string& text) {
 std::string canonicalInputs(const AttributeMap& resolved) {
   std::ostringstream s;
   for (const auto& [k, v] : resolved) {
-    if (k == "out" || k == "json") continue;  // where it goes, not what it is
+    // where it goes (or resumes from), not what it is
+    if (k == "out" || k == "json" || k == "checkpoint" || k == "checkpoint-every" || k == "resume")
+      continue;
     s << k << '=';
     std::visit(
         [&](const auto& x) {
@@ -50,7 +52,8 @@ std::string canonicalInputs(const AttributeMap& resolved) {
 
 namespace {
 // A simulate command parsed from the case's flags (CLI11 wants them reversed).
-std::unique_ptr<Command> parsedSimulate(CLI::App& app, const CaseInputs& c, const std::string& out) {
+std::unique_ptr<Command> parsedSimulate(CLI::App& app, const CaseInputs& c, const std::string& out,
+                                        bool resume = false) {
   auto cmd = makeSimulateCommand();
   cmd->setup(app);
   std::vector<std::string> args;
@@ -61,6 +64,7 @@ std::unique_ptr<Command> parsedSimulate(CLI::App& app, const CaseInputs& c, cons
     args.push_back(v);
   }
   if (!out.empty()) { args.push_back("--out"); args.push_back(out); }
+  if (resume) { args.push_back("--resume"); args.push_back(out); }
   std::reverse(args.begin(), args.end());
   try {
     app.parse(args);
@@ -114,8 +118,18 @@ CaseResult RunCache::run(const CaseInputs& c, bool quiet) const {
   const std::string k = key(c);
   if (auto hit = lookup(k)) return *hit;
   const std::string path = (fs::path(dir_) / "runs" / (k + ".h5")).string();
+  // A case killed or interrupted earlier continues from its checkpoint.
+  const bool resume = fs::exists(path + ".ckpt");
   CLI::App app;
-  auto cmd = parsedSimulate(app, c, path);
+  std::unique_ptr<Command> cmd;
+  try {
+    cmd = parsedSimulate(app, c, path, resume);
+    cmd->resolve();
+  } catch (const ParameterError&) {
+    if (!resume) throw;
+    fs::remove(path + ".ckpt");  // of another code version: start afresh
+    return run(c, quiet);
+  }
   cmd->setQuiet(quiet);
   CaseResult r;
   r.key = k;
@@ -126,6 +140,11 @@ CaseResult RunCache::run(const CaseInputs& c, bool quiet) const {
   } catch (const std::exception& e) {
     r.status = "failed";
     r.message = e.what();
+    return r;
+  }
+  if (status > 128) {  // SIGINT / SIGTERM: the checkpoint is written, the sweep stops
+    r.status = "interrupted";
+    r.message = "interrupted (checkpoint " + path + ".ckpt)";
     return r;
   }
   if (auto done = lookup(k)) {

@@ -1,5 +1,7 @@
 #include "groove/solver/explicit_integrator.hpp"
 
+#include "groove/solver/checkpoint.hpp"
+
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -11,6 +13,58 @@ namespace groove {
 
 double Energies::relativeResidual() const {
   return std::abs(residual()) / std::max(std::abs(plate_work), 1e-300);
+}
+
+void Energies::save(StateArchive& a, const std::string& p) const {
+  a.put(p + "kinetic", kinetic);
+  a.put(p + "elastic", elastic);
+  a.put(p + "viscous", viscous);
+  a.put(p + "friction", friction);
+  a.put(p + "plate_work", plate_work);
+  a.put(p + "pressure_work", pressure_work);
+  a.put(p + "contact_work", contact_work);
+  a.put(p + "initial", initial);
+}
+
+void Energies::load(const StateArchive& a, const std::string& p) {
+  kinetic = a.real(p + "kinetic");
+  elastic = a.real(p + "elastic");
+  viscous = a.real(p + "viscous");
+  friction = a.real(p + "friction");
+  plate_work = a.real(p + "plate_work");
+  pressure_work = a.real(p + "pressure_work");
+  contact_work = a.real(p + "contact_work");
+  initial = a.real(p + "initial");
+}
+
+void ExplicitIntegrator::save(StateArchive& a) const {
+  a.put("kind", std::string("explicit"));
+  a.put("explicit.t", t_);
+  a.put("explicit.dt", dt_);
+  a.put("explicit.steps", (long long)steps_);
+  a.put("explicit.FT", FT_);
+  a.put("explicit.u", u_);
+  a.put("explicit.v", v_);
+  a.put("explicit.a", a_);
+  a.put("explicit.fz", fz_);
+  a.putMatrix("explicit.ft", ft_);
+  e_.save(a, "explicit.energy.");
+}
+
+void ExplicitIntegrator::load(const StateArchive& a) {
+  if (a.text("kind") != "explicit")
+    throw std::runtime_error("checkpoint: written by the " + a.text("kind") + " integrator");
+  if (a.real("explicit.dt") != dt_)
+    throw std::runtime_error("checkpoint: the explicit step differs from this run's");
+  t_ = a.real("explicit.t");
+  steps_ = long(a.integer("explicit.steps"));
+  FT_ = a.real("explicit.FT");
+  u_ = a.vector("explicit.u", u_.size());
+  v_ = a.vector("explicit.v", v_.size());
+  a_ = a.vector("explicit.a", a_.size());
+  fz_ = a.vector("explicit.fz", fz_.size());
+  a.getMatrix("explicit.ft", ft_);
+  e_.load(a, "explicit.energy.");
 }
 
 StableStep ExplicitIntegrator::stableStep(const BlockModel& block, const Eigen::VectorXd& f_z,

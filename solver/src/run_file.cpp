@@ -5,9 +5,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "groove/geometry/parameter.hpp"
+#include "groove/solver/checkpoint.hpp"
 
 namespace groove {
 
@@ -28,6 +30,18 @@ struct Id {
 };
 
 void quietHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
+// Object creation properties without modification times: the same run gives the
+// same bytes (HDF5 stamps every object with its creation time by default).
+hid_t untimed(hid_t cls) {
+  static hid_t group = -1, dataset = -1;
+  hid_t& p = cls == H5P_GROUP_CREATE ? group : dataset;
+  if (p < 0) {
+    p = H5Pcreate(cls);
+    H5Pset_obj_track_times(p, false);
+  }
+  return p;
+}
 
 void writeAttribute(hid_t obj, const std::string& name, const Attribute& a) {
   if (std::holds_alternative<std::string>(a)) {
@@ -53,8 +67,8 @@ void writeAttribute(hid_t obj, const std::string& name, const Attribute& a) {
 }
 
 void writeAttributes(hid_t file, const std::string& group, const AttributeMap& m) {
-  Id g(H5Gcreate2(file, group.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
-       "create group " + group);
+  Id g(H5Gcreate2(file, group.c_str(), H5P_DEFAULT, untimed(H5P_GROUP_CREATE), H5P_DEFAULT),
+       H5Gclose, "create group " + group);
   for (const auto& [k, v] : m) writeAttribute(g, k, v);
 }
 
@@ -63,7 +77,8 @@ void writeArray(hid_t loc, const std::string& name, const T* data, hsize_t rows,
                 hid_t type) {
   hsize_t dims[2] = {rows, cols};
   Id space(H5Screate_simple(cols == 0 ? 1 : 2, dims, nullptr), H5Sclose, "create space");
-  Id dset(H5Dcreate2(loc, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+  Id dset(H5Dcreate2(loc, name.c_str(), type, space, H5P_DEFAULT, untimed(H5P_DATASET_CREATE),
+                     H5P_DEFAULT),
           H5Dclose, "create dataset " + name);
   if (rows > 0) H5Dwrite(dset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
 }
@@ -73,8 +88,30 @@ void writeVector(hid_t loc, const std::string& name, const std::vector<double>& 
 }
 
 Id makeGroup(hid_t loc, const std::string& name) {
-  return Id(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
-            "create group " + name);
+  return Id(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, untimed(H5P_GROUP_CREATE), H5P_DEFAULT),
+            H5Gclose, "create group " + name);
+}
+
+Attribute readAttr(hid_t attr) {
+  Id type(H5Aget_type(attr), H5Tclose, "get type");
+  switch (H5Tget_class(type)) {
+    case H5T_INTEGER: {
+      long long v;
+      H5Aread(attr, H5T_NATIVE_LLONG, &v);
+      return v;
+    }
+    case H5T_FLOAT: {
+      double v;
+      H5Aread(attr, H5T_NATIVE_DOUBLE, &v);
+      return v;
+    }
+    default: {
+      std::string s(H5Tget_size(type), '\0');
+      H5Aread(attr, type, s.data());
+      s.resize(s.find('\0') == std::string::npos ? s.size() : s.find('\0'));
+      return s;
+    }
+  }
 }
 
 }  // namespace
@@ -86,6 +123,46 @@ void RunFile::addSample(const Sample& s, double dt) {
   S_.push_back(s.S_tilde);
   vmax_.push_back(s.v_max);
   dt_.push_back(dt);
+}
+
+void RunFile::save(StateArchive& a) const {
+  a.put("run.t", t_);
+  a.put("run.U", U_);
+  a.put("run.FT_FN", FT_FN_);
+  a.put("run.S_tilde", S_);
+  a.put("run.v_max", vmax_);
+  a.put("run.dt", dt_);
+  a.put("run.snapshots", (long long)snapshots_.size());
+  for (std::size_t k = 0; k < snapshots_.size(); ++k) {
+    const std::string p = "run.snapshot." + std::to_string(k) + ".";
+    a.put(p + "t", snapshots_[k].t);
+    a.put(p + "U", snapshots_[k].U);
+    std::string names;
+    for (const auto& [name, m] : snapshots_[k].point_data) {
+      names += (names.empty() ? "" : ",") + name;
+      a.putMatrix(p + name, m);
+    }
+    a.put(p + "fields", names);
+  }
+}
+
+void RunFile::load(const StateArchive& a) {
+  t_ = a.array("run.t");
+  U_ = a.array("run.U");
+  FT_FN_ = a.array("run.FT_FN");
+  S_ = a.array("run.S_tilde");
+  vmax_ = a.array("run.v_max");
+  dt_ = a.array("run.dt");
+  snapshots_.clear();
+  for (long long k = 0; k < a.integer("run.snapshots"); ++k) {
+    const std::string p = "run.snapshot." + std::to_string(k) + ".";
+    FieldSnapshot s;
+    s.t = a.real(p + "t");
+    s.U = a.real(p + "U");
+    std::stringstream names(a.text(p + "fields"));
+    for (std::string name; std::getline(names, name, ',');) a.getMatrix(p + name, s.point_data[name]);
+    snapshots_.push_back(std::move(s));
+  }
 }
 
 void RunFile::setMesh(RowMatrix nodes, IndexMatrix cells, std::string xdmf_topology) {
@@ -220,25 +297,7 @@ Attribute readAttribute(const std::string& path, const std::string& object,
   Id file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open " + path);
   Id attr(H5Aopen_by_name(file, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
           H5Aclose, "open attribute " + object + "@" + name);
-  Id type(H5Aget_type(attr), H5Tclose, "get type");
-  switch (H5Tget_class(type)) {
-    case H5T_INTEGER: {
-      long long v;
-      H5Aread(attr, H5T_NATIVE_LLONG, &v);
-      return v;
-    }
-    case H5T_FLOAT: {
-      double v;
-      H5Aread(attr, H5T_NATIVE_DOUBLE, &v);
-      return v;
-    }
-    default: {
-      std::string s(H5Tget_size(type), '\0');
-      H5Aread(attr, type, s.data());
-      s.resize(s.find('\0') == std::string::npos ? s.size() : s.find('\0'));
-      return s;
-    }
-  }
+  return readAttr(attr);
 }
 
 void checkRunFile(const std::string& path, const std::string& parameter) {
@@ -256,6 +315,123 @@ void checkRunFile(const std::string& path, const std::string& parameter) {
     throw ParameterError(parameter, "parameter '" + parameter + "': '" + path +
                                         "' is not a groove run file");
   }
+}
+
+
+// ---- StateArchive (checkpoints) ----
+
+namespace {
+herr_t collectAttr(hid_t loc, const char* name, const H5A_info_t*, void* out) {
+  const hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
+  if (a < 0) return -1;
+  Id attr(a, H5Aclose, "open attribute");
+  (*static_cast<AttributeMap*>(out))[name] = readAttr(attr);
+  return 0;
+}
+
+AttributeMap readAttributes(hid_t file, const char* group) {
+  Id g(H5Gopen2(file, group, H5P_DEFAULT), H5Gclose, std::string("open group ") + group);
+  AttributeMap m;
+  hsize_t idx = 0;
+  if (H5Aiterate2(g, H5_INDEX_NAME, H5_ITER_INC, &idx, collectAttr, &m) < 0)
+    throw std::runtime_error(std::string("HDF5: cannot read the attributes of ") + group);
+  return m;
+}
+
+herr_t collectName(hid_t, const char* name, const H5L_info_t*, void* out) {
+  static_cast<std::vector<std::string>*>(out)->push_back(name);
+  return 0;
+}
+}  // namespace
+
+double StateArchive::real(const std::string& name) const {
+  auto it = scalars_.find(name);
+  if (it == scalars_.end() || !std::holds_alternative<double>(it->second))
+    throw std::runtime_error("checkpoint: no real value '" + name + "'");
+  return std::get<double>(it->second);
+}
+
+long long StateArchive::integer(const std::string& name) const {
+  auto it = scalars_.find(name);
+  if (it == scalars_.end() || !std::holds_alternative<long long>(it->second))
+    throw std::runtime_error("checkpoint: no integer value '" + name + "'");
+  return std::get<long long>(it->second);
+}
+
+std::string StateArchive::text(const std::string& name) const {
+  auto it = scalars_.find(name);
+  if (it == scalars_.end() || !std::holds_alternative<std::string>(it->second))
+    throw std::runtime_error("checkpoint: no text value '" + name + "'");
+  return std::get<std::string>(it->second);
+}
+
+const std::vector<double>& StateArchive::array(const std::string& name) const {
+  auto it = arrays_.find(name);
+  if (it == arrays_.end()) throw std::runtime_error("checkpoint: no array '" + name + "'");
+  return it->second;
+}
+
+Eigen::VectorXd StateArchive::vector(const std::string& name, Eigen::Index size) const {
+  const auto& a = array(name);
+  if (size >= 0 && Eigen::Index(a.size()) != size)
+    throw std::runtime_error("checkpoint: '" + name + "' has " + std::to_string(a.size()) +
+                             " entries, the model " + std::to_string(size));
+  return Eigen::Map<const Eigen::VectorXd>(a.data(), Eigen::Index(a.size()));
+}
+
+void StateArchive::write(const std::string& path) const {
+  quietHdf5();
+  const std::string tmp = path + ".part";
+  {
+    const hid_t raw = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    if (raw < 0)
+      throw ParameterError("checkpoint", "parameter 'checkpoint': cannot create '" + path +
+                                             "' (not writable)");
+    try {
+      Id file(raw, H5Fclose, "create file");
+      writeAttributes(file, "/parameters", parameters);
+      Id state = makeGroup(file, "/state");
+      for (const auto& [k, v] : scalars_) writeAttribute(state, k, v);
+      for (const auto& [k, a] : arrays_) writeVector(state, k, a);
+    } catch (...) {
+      std::remove(tmp.c_str());
+      throw;
+    }
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+StateArchive StateArchive::read(const std::string& path, const std::string& parameter) {
+  quietHdf5();
+  auto bad = [&](const std::string& why) {
+    return ParameterError(parameter, "parameter '" + parameter + "': '" + path + "' " + why);
+  };
+  if (!std::filesystem::is_regular_file(path)) throw bad("does not exist");
+  if (H5Fis_hdf5(path.c_str()) <= 0) throw bad("is not an HDF5 file (or it is truncated)");
+  StateArchive a;
+  try {
+    Id file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open " + path);
+    a.parameters = readAttributes(file, "/parameters");
+    a.scalars_ = readAttributes(file, "/state");
+    Id state(H5Gopen2(file, "/state", H5P_DEFAULT), H5Gclose, "open /state");
+    std::vector<std::string> names;
+    hsize_t idx = 0;
+    H5Literate(state, H5_INDEX_NAME, H5_ITER_INC, &idx, collectName, &names);
+    for (const auto& n : names) {
+      Id dset(H5Dopen2(state, n.c_str(), H5P_DEFAULT), H5Dclose, "open " + n);
+      Id space(H5Dget_space(dset), H5Sclose, "get space");
+      std::vector<double> v(std::size_t(H5Sget_simple_extent_npoints(space)));
+      if (!v.empty() && H5Dread(dset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+        throw std::runtime_error("cannot read " + n);
+      a.arrays_[n] = std::move(v);
+    }
+  } catch (const std::runtime_error& e) {
+    throw bad(std::string("is not a readable groove checkpoint (") + e.what() + ")");
+  }
+  auto code = a.parameters.find("code");
+  if (code == a.parameters.end() || code->second != Attribute(std::string("groove")) || !a.has("kind"))
+    throw bad("is not a groove checkpoint");
+  return a;
 }
 
 }  // namespace groove

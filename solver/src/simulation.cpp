@@ -40,11 +40,44 @@ SimulationResult runStickSlip(const BlockModel& block, Integrator& in,
   const auto t0 = clock::now();
   SimulationResult res;
   const double dU = opt.sample_dU > 0 ? opt.sample_dU : block.design().L * 1e-5;
-  Sample last = in.observe();
-  analysis.add(last);
-  if (run) run->addSample(last, 0.0);
+  Sample last;
   std::size_t next_snapshot = 0;
   double next_periodic = opt.snapshot_every > 0 ? 0.0 : INFINITY;
+  double wall_before = 0;  // of the parts of the run before a resume
+  auto last_checkpoint = t0;
+
+  // A checkpoint holds everything the loop below carries from one step to the next.
+  auto checkpoint = [&] {
+    StateArchive a;
+    a.parameters = opt.checkpoint_parameters;
+    in.save(a);
+    analysis.save(a);
+    if (run) run->save(a);
+    a.put("loop.steps", (long long)res.steps);
+    a.put("loop.last", std::vector<double>{last.t, last.U, last.FT_FN, last.S_tilde, last.v_max});
+    a.put("loop.next_snapshot", (long long)next_snapshot);
+    a.put("loop.next_periodic", next_periodic);
+    a.put("loop.wall_s", wall_before + std::chrono::duration<double>(clock::now() - t0).count());
+    a.write(opt.checkpoint_path);
+    ++res.checkpoints;
+  };
+  if (opt.resume) {
+    const StateArchive& a = *opt.resume;
+    in.load(a);
+    analysis.load(a);
+    if (run) run->load(a);
+    res.steps = long(a.integer("loop.steps"));
+    const auto& l = a.array("loop.last");
+    if (l.size() != 5) throw std::runtime_error("checkpoint: loop.last has another layout");
+    last = Sample{l[0], l[1], l[2], l[3], l[4]};
+    next_snapshot = std::size_t(a.integer("loop.next_snapshot"));
+    next_periodic = a.real("loop.next_periodic");
+    wall_before = a.real("loop.wall_s");
+  } else {
+    last = in.observe();
+    analysis.add(last);
+    if (run) run->addSample(last, 0.0);
+  }
   auto snapshotsDue = [&](double U) {
     bool due = false;
     while (next_snapshot < opt.snapshot_U.size() && U >= opt.snapshot_U[next_snapshot]) {
@@ -57,7 +90,7 @@ SimulationResult runStickSlip(const BlockModel& block, Integrator& in,
     }
     if (run && due) run->addSnapshot(snapshot(block, in));
   };
-  snapshotsDue(last.U);
+  if (!opt.resume) snapshotsDue(last.U);
 
   while (true) {
     in.step();
@@ -106,11 +139,30 @@ SimulationResult runStickSlip(const BlockModel& block, Integrator& in,
       res.stop_reason = "reached max-steps";
       break;
     }
+    // Boundaries come whether or not a file is written, so a run gives the same
+    // numbers with and without checkpoints.
+    if (res.steps % in.boundarySteps() == 0) {
+      in.checkpointBoundary();
+      if (!opt.checkpoint_path.empty()) {
+        const bool stop = opt.stop_request && *opt.stop_request;
+        const auto now = clock::now();
+        if (stop || (opt.checkpoint_every_s > 0 &&
+                     std::chrono::duration<double>(now - last_checkpoint).count() >= opt.checkpoint_every_s)) {
+          checkpoint();
+          last_checkpoint = now;
+        }
+        if (stop) {
+          res.interrupted = true;
+          res.stop_reason = "interrupted at step " + std::to_string(res.steps) + " (checkpoint written)";
+          break;
+        }
+      }
+    }
   }
-  if (run && last.t != in.t()) run->addSample(in.observe(), in.lastDt());
+  if (run && last.t != in.t() && !res.interrupted) run->addSample(in.observe(), in.lastDt());
   res.t = in.t();
   res.energy_residual = in.energies().relativeResidual();
-  res.wall_s = std::chrono::duration<double>(clock::now() - t0).count();
+  res.wall_s = wall_before + std::chrono::duration<double>(clock::now() - t0).count();
   return res;
 }
 

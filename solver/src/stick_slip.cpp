@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <stdexcept>
 
 #include "groove/geometry/parameter.hpp"
+#include "groove/solver/checkpoint.hpp"
 
 namespace groove {
 
@@ -106,6 +109,61 @@ std::string stopReason(const StopRules& rules, const StickSlipAnalysis& a, const
   if (rules.steady_slide_U > 0 && a.inBulkSlip() && s.U - a.slipOnsetU() >= rules.steady_slide_U)
     return "steady sliding: no re-stick after the bulk slip";
   return "";
+}
+
+}  // namespace groove
+
+namespace groove {
+
+namespace {
+// The BulkSlip fields in a fixed order, for checkpoints.
+constexpr double BulkSlip::*kSlipReals[] = {&BulkSlip::t_onset, &BulkSlip::U, &BulkSlip::mu_peak,
+                                            &BulkSlip::U_peak, &BulkSlip::S_c, &BulkSlip::S_brp_max,
+                                            &BulkSlip::S_onset};
+std::vector<double> pack(const BulkSlip& b) {
+  std::vector<double> v;
+  for (auto f : kSlipReals) v.push_back(b.*f);
+  v.push_back(b.brp_count);
+  return v;
+}
+BulkSlip unpack(const double* v) {
+  BulkSlip b;
+  int k = 0;
+  for (auto f : kSlipReals) b.*f = v[k++];
+  b.brp_count = int(v[k]);
+  return b;
+}
+constexpr std::size_t kSlipSize = std::size(kSlipReals) + 1;
+}  // namespace
+
+void StickSlipAnalysis::save(StateArchive& a) const {
+  std::vector<double> ev;
+  for (const auto& e : events_) {
+    const auto p = pack(e);
+    ev.insert(ev.end(), p.begin(), p.end());
+  }
+  a.put("analysis.events", ev);
+  a.put("analysis.current", pack(current_));
+  a.put("analysis.in_slip", (long long)in_slip_);
+  a.put("analysis.have_sample", (long long)have_sample_);
+  a.put("analysis.run_max_S", run_max_S_);
+  a.put("analysis.max_peak", max_peak_);
+  a.put("analysis.last_slow_S", last_slow_S_);
+}
+
+void StickSlipAnalysis::load(const StateArchive& a) {
+  const auto& ev = a.array("analysis.events");
+  const auto& cur = a.array("analysis.current");
+  if (ev.size() % kSlipSize || cur.size() != kSlipSize)
+    throw std::runtime_error("checkpoint: the stick-slip analysis has another layout");
+  events_.clear();
+  for (std::size_t i = 0; i < ev.size(); i += kSlipSize) events_.push_back(unpack(&ev[i]));
+  current_ = unpack(cur.data());
+  in_slip_ = a.integer("analysis.in_slip") != 0;
+  have_sample_ = a.integer("analysis.have_sample") != 0;
+  run_max_S_ = a.real("analysis.run_max_S");
+  max_peak_ = a.real("analysis.max_peak");
+  last_slow_S_ = a.real("analysis.last_slow_S");
 }
 
 }  // namespace groove

@@ -36,6 +36,8 @@ struct Energies {
   }
   /// |residual| relative to the energy that flowed in through the plate.
   double relativeResidual() const;
+  void save(StateArchive& a, const std::string& prefix) const;
+  void load(const StateArchive& a, const std::string& prefix);
 };
 
 struct StableStep {
@@ -81,6 +83,8 @@ class ExplicitIntegrator : public Integrator {
   const Eigen::MatrixX2d& contactFriction() const override { return ft_; }
   /// Empty while every state value is finite; else which quantity, where, when.
   std::string diagnose() const override;
+  void save(StateArchive& a) const override;
+  void load(const StateArchive& a) override;
 
  private:
   const BlockModel& block_;

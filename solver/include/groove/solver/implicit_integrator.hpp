@@ -76,6 +76,13 @@ class ImplicitIntegrator : public Integrator {
   const Eigen::VectorXd& contactNormalForce() const override { return fz_; }
   const Eigen::MatrixX2d& contactFriction() const override { return ft_; }
   const ImplicitStats& stats() const { return stats_; }
+  void save(StateArchive& a) const override;
+  /// The cached factorizations are rebuilt (the same rungs), their LUs dropped.
+  void load(const StateArchive& a) override;
+  /// Every 100 steps the chord Newton's LUs are dropped (an LU refresh per rung in
+  /// use: under 1% of the run time).
+  long boundarySteps() const override { return 100; }
+  void checkpointBoundary() override;
 
  private:
   struct Factor;   // A_bb factorization and the condensed S for one d

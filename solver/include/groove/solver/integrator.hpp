@@ -9,6 +9,7 @@
 namespace groove {
 
 struct Energies;
+class StateArchive;
 
 class Integrator {
  public:
@@ -26,6 +27,16 @@ class Integrator {
   virtual const Eigen::VectorXd& a() const = 0;
   virtual const Eigen::VectorXd& contactNormalForce() const = 0;   ///< per contact node
   virtual const Eigen::MatrixX2d& contactFriction() const = 0;     ///< per contact node
+
+  /// The state between two steps, bit for bit (checkpoints); load() goes into an
+  /// integrator built for the same block and options.
+  virtual void save(StateArchive& a) const = 0;
+  virtual void load(const StateArchive& a) = 0;
+  /// Every boundarySteps() steps the driver calls checkpointBoundary(), which drops
+  /// the caches a checkpoint does not hold; checkpoints are taken there only, so a
+  /// resumed run continues exactly as the run that went on.
+  virtual long boundarySteps() const { return 1; }
+  virtual void checkpointBoundary() {}
 };
 
 }  // namespace groove

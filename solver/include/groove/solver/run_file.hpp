@@ -23,6 +23,8 @@ using AttributeMap = std::map<std::string, Attribute>;
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 using IndexMatrix = Eigen::Matrix<long long, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
+class StateArchive;
+
 struct FieldSnapshot {
   double t = 0, U = 0;
   std::map<std::string, RowMatrix> point_data;  ///< one row per mesh node
@@ -41,6 +43,9 @@ class RunFile {
   /// XDMF name of the cell type ("Polyline" with 2 nodes per cell, "Tetrahedron").
   void setMesh(RowMatrix nodes, IndexMatrix cells, std::string xdmf_topology);
   void addSnapshot(FieldSnapshot snap) { snapshots_.push_back(std::move(snap)); }
+  /// The samples and snapshots gathered so far, for checkpoints.
+  void save(StateArchive& a) const;
+  void load(const StateArchive& a);
 
   /// Writes path (and path with .xdmf when a mesh was set) atomically. Throws
   /// ParameterError("out", ...) when the location is not writable.

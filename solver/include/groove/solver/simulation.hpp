@@ -4,11 +4,13 @@
 // something changed (so a million quiet explicit steps do not fill the disk);
 // the run stops on the first of: the requested bulk slips, periodic stick-slip,
 // u-max, max-steps, divergence (with a diagnosis), or a stop request.
+#include <csignal>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "groove/solver/block.hpp"
+#include "groove/solver/checkpoint.hpp"
 #include "groove/solver/integrator.hpp"
 #include "groove/solver/run_file.hpp"
 #include "groove/solver/stick_slip.hpp"
@@ -26,13 +28,24 @@ struct SimulationOptions {
   double snapshot_every = 0;       ///< and every this much U (0: none)
   double energy_check_tol = 0.01;  ///< reported, and a run whose balance breaks 100x stops
   StickSlipOptions analysis{};     ///< v_rapid 0 means 5 V
+  // Checkpoints: the whole state, at the integrator's boundaries (every
+  // boundarySteps() steps, counted from the start) once checkpoint_every_s of wall
+  // time passed since the last, and at the first boundary after *stop_request
+  // became non-zero (a signal handler sets it; the run then stops). A resumed run
+  // is bit for bit the run that went on: the boundaries do not depend on files.
+  std::string checkpoint_path;          ///< empty: none
+  double checkpoint_every_s = 60;       ///< 0: only on a stop request
+  AttributeMap checkpoint_parameters;   ///< stored in each checkpoint
+  const volatile std::sig_atomic_t* stop_request = nullptr;
+  const StateArchive* resume = nullptr; ///< continue from this checkpoint
 };
 
 struct SimulationResult {
   std::string stop_reason;
-  bool finished = false, diverged = false;
+  bool finished = false, diverged = false, interrupted = false;
+  long checkpoints = 0;  ///< written by this process
   long steps = 0;
-  double wall_s = 0, t = 0;
+  double wall_s = 0, t = 0;  ///< wall_s: of the whole run, resumed parts included
   double energy_residual = 0;  ///< relative, at the end
 };
 

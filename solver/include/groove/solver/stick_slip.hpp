@@ -25,6 +25,8 @@
 
 namespace groove {
 
+class StateArchive;
+
 struct Sample {
   double t = 0, U = 0, FT_FN = 0, S_tilde = 0, v_max = 0;
 };
@@ -72,6 +74,8 @@ class StickSlipAnalysis {
   /// Largest relative spread of mu_peak over the last periodic_cycles cycles.
   std::optional<double> periodicSpread() const;
   const StickSlipOptions& options() const { return opt_; }
+  void save(StateArchive& a) const;  ///< for checkpoints
+  void load(const StateArchive& a);
 
  private:
   std::optional<double> meanOverLast(double BulkSlip::*field) const;

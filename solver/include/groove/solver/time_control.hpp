@@ -48,6 +48,13 @@ class StepController {
     return h * std::clamp(safety * std::pow(err, -1.0 / 3.0), shrink_min, 0.9);
   }
   void reset() { err_prev_ = 1.0; rejected_last_ = false; }
+  /// The controller's memory, for checkpoints.
+  double errorBefore() const { return err_prev_; }
+  bool rejectedLast() const { return rejected_last_; }
+  void restore(double err_prev, bool rejected_last) {
+    err_prev_ = err_prev;
+    rejected_last_ = rejected_last;
+  }
 
  private:
   double err_prev_ = 1.0;

@@ -1,0 +1,33 @@
+# Shared settings of the paper studies (sourced by every study script).
+#   GROOVE    the groove executable          (default: build/app/groove of this checkout)
+#   DX        the study mesh                 (default 0.125 = H/8, the default mesh)
+#   FINE_DX   the convergence subset's mesh  (default 0.0833 = H/12)
+#   OUT       where runs, indices and PNGs go (default out/studies)
+#   CYCLES    bulk slips per run at most     (default 8)
+#   QUICK=1   a smoke run on tiny meshes (the ctest uses it): few cases, H/4
+# Every run goes through `groove sweep`, so a study started again reuses every
+# finished run (the cache key is every resolved input plus the code version).
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+GROOVE="${GROOVE:-$ROOT/build/app/groove}"
+DX="${DX:-0.125}"
+FINE_DX="${FINE_DX:-0.0833333333333333}"
+OUT="${OUT:-out/studies}"
+CYCLES="${CYCLES:-8}"
+QUICK="${QUICK:-0}"
+PY="${PYTHON:-/usr/bin/python3}"
+HERE="$ROOT/studies/paper"
+export OMP_NUM_THREADS="${OMP_NUM_THREADS:-1}"
+if [ "$QUICK" = 1 ]; then DX=0.25; FINE_DX=0.1666666666666667; CYCLES=3; fi
+[ -x "$GROOVE" ] || { echo "studies: no groove executable at $GROOVE (build first, or set GROOVE)" >&2; exit 2; }
+mkdir -p "$OUT"
+
+# sweep NAME: the TOML on stdin becomes $OUT/NAME.toml and runs into $OUT/NAME.
+sweep() {
+  local name="$1"
+  cat > "$OUT/$name.toml"
+  echo "== $name: $(grep -c '^\[\[case\]\]' "$OUT/$name.toml" || true) cases" >&2
+  local t0=$SECONDS
+  "$GROOVE" sweep --config "$OUT/$name.toml" --out "$OUT/$name" > /dev/null
+  echo "$name $((SECONDS - t0)) s (threads $OMP_NUM_THREADS, $(date -u +%FT%TZ))" >> "$OUT/wall_times.txt"
+}

@@ -1,0 +1,157 @@
+"""Shared helpers of the paper studies: run files, sweep indices, the closed form.
+
+Also a small command line used by the study scripts:
+  paperlib.py run-of SWEEP_DIR key=value ...   the run file of the matching case
+  paperlib.py pick-snapshots RUN.h5            U_1..U_4 and animation frames (comma list)
+  paperlib.py cases key=v1,v2 ...              [[case]] tables of the product; phi = 0
+                                               once per other values (it has no depth)
+"""
+import csv
+import math
+import os
+import sys
+
+import h5py
+import numpy as np
+
+# Paper defaults (DESIGN.md section 1), used by the closed form.
+PAPER = dict(E=1.0, nu=0.34, rho=1.0, eta1=2.83, eta2=2.83, mu_s=0.38, mu_k=0.1,
+             vc=4.81e-4, H=1.0, L=4.0, W=1.0)
+
+
+def attrs(h5, group):
+    return {k: (v.decode() if isinstance(v, bytes) else v) for k, v in h5[group].attrs.items()}
+
+
+class Run:
+    """One run file: parameters, summary, time series, events, snapshots."""
+
+    def __init__(self, path):
+        self.path = path
+        with h5py.File(path, "r") as f:
+            self.p = attrs(f, "/parameters")
+            self.summary = attrs(f, "/summary")
+            self.ts = {k: f["timeseries"][k][()] for k in f["timeseries"]}
+            self.events = {k: f["events"][k][()] for k in f["events"]}
+            self.nodes = f["mesh/nodes"][()] if "mesh" in f else None
+            self.snapshots = []
+            if "fields" in f:
+                for k in sorted(f["fields"], key=int):
+                    g = f["fields"][k]
+                    s = {n: g[n][()] for n in g}
+                    s["t"], s["U"] = float(g.attrs["t"]), float(g.attrs["U"])
+                    self.snapshots.append(s)
+
+    def num(self, key):
+        return float(self.p[key])
+
+    @property
+    def mu_M(self):
+        return float(self.summary["mu_M"])
+
+    @property
+    def S_c(self):
+        return float(self.summary["S_c"])
+
+
+def index(sweep_dir):
+    """Rows of a sweep's index.csv with the run file resolved (result columns last)."""
+    rows = []
+    with open(os.path.join(sweep_dir, "index.csv")) as f:
+        for r in csv.DictReader(f):
+            r["path"] = os.path.join(sweep_dir, r["run_file"])
+            rows.append(r)
+    return rows
+
+
+def runs(sweep_dir):
+    return [Run(r["path"]) for r in index(sweep_dir) if r["status"] in ("done", "cached")]
+
+
+def kappa(phi, d, alpha, H=1.0):
+    return phi * d / (alpha * H) if d <= alpha * H else phi
+
+
+def sc_closed_form(kap, pext, alpha, L=4.0, **kw):
+    """S_c = min(S_c*, 1), the paper's closed form (eq. after sc_ver1)."""
+    c = dict(PAPER, **kw)
+    E1 = c["E"] / ((1 + c["nu"]) * (1 - c["nu"]))
+    eta_t = c["eta1"] * (c["eta1"] + 2 * c["eta2"]) / (c["eta1"] + c["eta2"])
+    rE = math.sqrt(c["rho"] * E1)
+    k = (c["mu_s"] - c["mu_k"]) / (1 - kap) * pext * eta_t / (c["vc"] * alpha * c["H"])
+    s = math.pi * eta_t / (L * (-rE + math.sqrt(rE * rE + k)))
+    return min(s, 1.0)
+
+
+def mu_closed_form(kap, pext, alpha, L=4.0, **kw):
+    c = dict(PAPER, **kw)
+    return c["mu_k"] + (c["mu_s"] - c["mu_k"]) * sc_closed_form(kap, pext, alpha, L, **kw)
+
+
+def pick_snapshots(run):
+    """U_1..U_4 of the last cycle (as in the paper's Fig. 4) and animation frames.
+    U_1: S~ first reaches 0.05 after the surface re-stuck; U_3: the last slow
+    sample before the bulk slip (v_max <= 5 V, the analysis' S_onset); U_2 midway;
+    U_4: the middle of the bulk slip (S~ = 1)."""
+    U, S, vmax = run.ts["U"], run.ts["S_tilde"], run.ts["v_max"]
+    ev = run.events["U"]
+    if len(ev) < 2:
+        raise SystemExit("pick-snapshots: %s has fewer than 2 bulk slips" % run.path)
+    V = run.num("V")
+    on = int(np.searchsorted(U, ev[-1]))
+    prev = int(np.searchsorted(U, ev[-2]))
+    restuck = prev + int(np.argmax(S[prev:on] < 0.5))
+    i1 = restuck + int(np.argmax(S[restuck:on] >= 0.05))
+    slow = np.nonzero(vmax[i1:on] <= 5 * V)[0]
+    i3 = i1 + int(slow[-1]) if len(slow) else on - 1
+    full = np.nonzero(S[on:] >= 1 - 1e-9)[0]
+    iend = on + int(full[-1]) if len(full) else on
+    # the S~ = 1 stretch right after the onset
+    stretch = on
+    while stretch + 1 < len(S) and S[stretch + 1] >= 1 - 1e-9:
+        stretch += 1
+    U1, U3 = U[i1], U[i3]
+    U4 = 0.5 * (U[on] + U[stretch])
+    U2 = 0.5 * (U1 + U3)
+    frames = list(np.linspace(U1, U3, 24, endpoint=False)) + list(np.linspace(U3, U[stretch], 24))
+    return [U1, U2, U3, U4], sorted(set(frames + [U1, U2, U3, U4]))
+
+
+def main(argv):
+    if argv[:1] == ["run-of"]:
+        want = dict(a.split("=", 1) for a in argv[2:])
+        for r in index(argv[1]):
+            run = Run(r["path"])
+            if all(abs(run.num(k) - float(v)) < 1e-12 for k, v in want.items()):
+                print(r["path"])
+                return 0
+        raise SystemExit("run-of: no case with %s in %s" % (want, argv[1]))
+    if argv[:1] == ["pick-snapshots"]:
+        _, frames = pick_snapshots(Run(argv[1]))
+        print(",".join(repr(float(u)) for u in frames))
+        return 0
+    if argv[:1] == ["cases"]:
+        import itertools
+        keys, lists = [], []
+        for a in argv[1:]:
+            k, v = a.split("=", 1)
+            keys.append(k)
+            lists.append(v.split(","))
+        seen = set()
+        for combo in itertools.product(*lists):
+            c = dict(zip(keys, combo))
+            if float(c.get("phi", 1)) == 0 and "depth" in c:
+                c["depth"] = lists[keys.index("depth")][-1]  # the flat block: one depth
+                sig = tuple(sorted(c.items()))
+                if sig in seen:
+                    continue
+                seen.add(sig)
+            print("[[case]]")
+            for k in keys:
+                print("%s = %s" % (k, c[k]))
+        return 0
+    raise SystemExit(__doc__)
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
