@@ -56,10 +56,29 @@ if(NOT GROOVE_GEOMETRY_ONLY)
   add_subdirectory(app)
 endif()
 
+if(GROOVE_BUILD_BENCHMARKS AND NOT GROOVE_GEOMETRY_ONLY)
+  add_subdirectory(bench)
+endif()
+
+# The config-parser fuzz target (fuzz/): built with clang's libFuzzer as an
+# external project, so the main build may use any compiler; ctest runs it for a
+# bounded time (tests/CMakeLists.txt).
+find_program(GROOVE_CLANGXX NAMES clang++ clang++-14 clang++-15 clang++-16)
+option(GROOVE_FUZZ "Build the libFuzzer target for the config reader (needs clang++)" ON)
+if(GROOVE_FUZZ AND GROOVE_CLANGXX AND NOT GROOVE_GEOMETRY_ONLY)
+  include(ExternalProject)
+  ExternalProject_Add(groove_fuzz
+    SOURCE_DIR ${PROJECT_SOURCE_DIR}/fuzz
+    BINARY_DIR ${PROJECT_BINARY_DIR}/fuzz
+    CMAKE_ARGS -DCMAKE_CXX_COMPILER=${GROOVE_CLANGXX} -DCMAKE_BUILD_TYPE=RelWithDebInfo
+               -DGROOVE_ROOT=${PROJECT_SOURCE_DIR}
+    INSTALL_COMMAND ""
+    BUILD_ALWAYS ON
+    BUILD_BYPRODUCTS ${PROJECT_BINARY_DIR}/fuzz/fuzz_config)
+  set(GROOVE_FUZZ_BINARY ${PROJECT_BINARY_DIR}/fuzz/fuzz_config)
+endif()
+
 if(GROOVE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
-endif()
-if(GROOVE_BUILD_BENCHMARKS AND NOT GROOVE_GEOMETRY_ONLY)
-  add_subdirectory(bench)
 endif()

@@ -94,8 +94,8 @@ void requireWritable(const std::string& name, const std::string& path) {
 
 AttributeMap parameterAttributes(const ParamRegistry& reg) {
   AttributeMap m;
-  for (const auto& [k, v] : reg.values())
-    std::visit([&](const auto& x) { m[k] = x; }, v);
+  for (const auto& kv : reg.values())  // (no structured binding: clang 14 cannot capture one)
+    std::visit([&](const auto& x) { m[kv.first] = x; }, kv.second);
   m["code"] = std::string("groove");
   m["version"] = std::string(version());
   return m;
@@ -103,7 +103,7 @@ AttributeMap parameterAttributes(const ParamRegistry& reg) {
 
 nlohmann::json toJson(const AttributeMap& m) {
   nlohmann::json j = nlohmann::json::object();
-  for (const auto& [k, v] : m) std::visit([&](const auto& x) { j[k] = x; }, v);
+  for (const auto& kv : m) std::visit([&](const auto& x) { j[kv.first] = x; }, kv.second);
   return j;
 }
 

@@ -23,3 +23,16 @@ foreach(layer ${GROOVE_TEST_LAYERS})
     add_subdirectory(${layer})
   endif()
 endforeach()
+
+# A bounded fuzz run of the config reader (fuzz/fuzz_config.cpp): 60 s from the
+# seed corpus; a finding fails the test and leaves crash-* in build/fuzz.
+if(GROOVE_FUZZ_BINARY)
+  add_test(NAME fuzz_config_bounded
+           COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=0
+                   ${GROOVE_FUZZ_BINARY} -max_total_time=60 -rss_limit_mb=2048 -timeout=10
+                   -artifact_prefix=${PROJECT_BINARY_DIR}/fuzz/ ${PROJECT_BINARY_DIR}/fuzz/corpus
+                   ${PROJECT_SOURCE_DIR}/fuzz/corpus
+           WORKING_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
+  set_tests_properties(fuzz_config_bounded PROPERTIES TIMEOUT 300)
+  file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz/corpus)
+endif()
