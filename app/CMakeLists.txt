@@ -1,12 +1,17 @@
-# app: the `groove` command line, a thin shell over the libraries.
+# app: the `groove` command line, a thin shell over the libraries. Everything but
+# main() is the groove_cli library, which the tests also call in-process.
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_executable(groove ${APP_SOURCES} ${GROOVE_VERSION_CPP})
-add_dependencies(groove groove_version)
-target_link_libraries(groove PRIVATE groove::optimize groove::calibrate groove::solver groove::geometry
+list(REMOVE_ITEM APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+add_library(groove_cli STATIC ${APP_SOURCES} ${GROOVE_VERSION_CPP})
+add_dependencies(groove_cli groove_version)
+target_include_directories(groove_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(groove_cli PUBLIC groove::optimize groove::calibrate groove::solver groove::geometry
                       CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
-target_compile_definitions(groove PRIVATE GROOVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(groove_cli PRIVATE GROOVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(MPI_CXX_FOUND)  # sweeps hand cases out over MPI when launched by mpirun
-  target_link_libraries(groove PRIVATE MPI::MPI_CXX)
-  target_compile_definitions(groove PRIVATE GROOVE_HAVE_MPI)
+  target_link_libraries(groove_cli PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(groove_cli PRIVATE GROOVE_HAVE_MPI)
 endif()
+add_executable(groove main.cpp)
+target_link_libraries(groove PRIVATE groove_cli)
 install(TARGETS groove RUNTIME DESTINATION bin)

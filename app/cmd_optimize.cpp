@@ -78,6 +78,9 @@ class OptimizeCommand : public Command {
     // 1. Validate everything before any work.
     reg_->applyConfig();
     p_.objective = parseSecondary(objective_);
+    require("L", p_.block.L, positive());  // the block first: the bounds below refer to it
+    require("W", p_.block.W, positive());
+    require("H", p_.block.H, positive());
     p_.material.validate();
     p_.friction.validate();
     p_.loading.validate();
@@ -99,7 +102,8 @@ class OptimizeCommand : public Command {
     p_.bounds.validate(p_.block);
     requireWritable("out", out_);
     if (!mesh_out_.empty()) requireWritable("mesh-out", mesh_out_);
-    if (!plot_.empty() && verify_) requireWritable("plot", plot_);
+    if (!plot_.empty()) requireWritable("plot", plot_);
+    if (!cache_dir_.empty()) requireCreatableDir("cache-dir", cache_dir_);
 
     // 2. The reduced-model design (refuses unreachable targets with the range;
     // with --verify the FEM decides, and the loop starts from the nearest one).

@@ -48,7 +48,8 @@ class SignalGuard {
 
 // Inputs that say where a run goes, not what it computes: a resume may differ in them.
 bool whereNotWhat(const std::string& k) {
-  return k == "out" || k == "json" || k == "resume" || k == "checkpoint" || k == "checkpoint-every";
+  return k == "out" || k == "json" || k == "resume" || k == "checkpoint" || k == "checkpoint-every" ||
+         k == "check";
 }
 
 std::vector<double> parseList(const std::string& name, const std::string& text) {
@@ -126,6 +127,8 @@ class SimulateCommand : public Command {
     r.add("output", "snapshot-every", &sim_.snapshot_every,
           "and a field snapshot every this much U (0: none)", "length");
     r.addFlag("output", "json", &json_, "print one JSON summary object on stdout");
+    r.addFlag("output", "check", &check_,
+              "validate every input and print them resolved (JSON); run nothing, write nothing");
   }
 
   void setQuiet(bool q) override { quiet_ = q; }
@@ -226,7 +229,11 @@ class SimulateCommand : public Command {
 
   int run() override {
     // 1. Everything validated before any work.
-    resolve();
+    const AttributeMap resolved = resolve();
+    if (check_) {
+      std::cout << toJson(resolved).dump(2) << "\n";
+      return 0;
+    }
     const GrooveDesign g = design_.resolve(*reg_);
 
     // 2. Mesh, model, relaxation.
@@ -439,7 +446,7 @@ class SimulateCommand : public Command {
   std::string integrator_ = "implicit", out_, snapshots_, checkpoint_, resume_, ckpt_path_;
   std::unique_ptr<StateArchive> resume_state_;
   int max_steps_ = 0;
-  bool json_ = false, no_periodic_stop_ = false;
+  bool json_ = false, no_periodic_stop_ = false, check_ = false;
 };
 
 }  // namespace

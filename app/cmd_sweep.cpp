@@ -52,6 +52,15 @@ struct Sweep {
   std::vector<CaseInputs> cases;
 };
 
+// A CSV field, quoted when it holds a comma, a quote or a line break (RFC 4180):
+// a list such as snapshot-u = "0.1,0.2" stays one field.
+std::string csvField(const std::string& v) {
+  if (v.find_first_of(",\"\n") == std::string::npos) return v;
+  std::string q = "\"";
+  for (char c : v) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
 Sweep readSweep(const std::string& path) {
   toml::table t;
   try {
@@ -178,6 +187,18 @@ class SweepCommand : public Command {
       ~Finalize() { if (on) MPI_Finalize(); }
     } finalize{mpi};
 #endif
+    int shard_k = 0, shard_n = 1;
+    if (!shard_.empty()) {
+      const auto slash = shard_.find('/');
+      try {
+        require("shard", slash != std::string::npos, "must be K/N");
+        shard_k = std::stoi(shard_.substr(0, slash));
+        shard_n = std::stoi(shard_.substr(slash + 1));
+      } catch (const std::logic_error&) {
+        throw ParameterError("shard", "parameter 'shard' = '" + shard_ + "' must be K/N");
+      }
+      require("shard", shard_n >= 1 && shard_k >= 0 && shard_k < shard_n, "must be K/N with 0 <= K < N");
+    }
     // Every rank validates every case before any work (a bad case: exit 2, nothing run).
     Sweep s = readSweep(config_);
     if (!out_.empty()) s.out = out_;
@@ -203,18 +224,6 @@ class SweepCommand : public Command {
         for (std::size_t i = 0; i < s.cases.size(); ++i)
           std::printf("%4zu %s %s\n", i, keys[i].c_str(), cache.lookup(keys[i]) ? "cached" : "to run");
       return 0;
-    }
-    int shard_k = 0, shard_n = 1;
-    if (!shard_.empty()) {
-      const auto slash = shard_.find('/');
-      try {
-        require("shard", slash != std::string::npos, "must be K/N");
-        shard_k = std::stoi(shard_.substr(0, slash));
-        shard_n = std::stoi(shard_.substr(slash + 1));
-      } catch (const std::logic_error&) {
-        throw ParameterError("shard", "parameter 'shard' = '" + shard_ + "' must be K/N");
-      }
-      require("shard", shard_n >= 1 && shard_k >= 0 && shard_k < shard_n, "must be K/N with 0 <= K < N");
     }
     fs::create_directories(dir / "runs");
     std::vector<CaseResult> results(s.cases.size());
@@ -326,7 +335,7 @@ class SweepCommand : public Command {
       f << ",mu_M,S_c,cycles,periodic,wall_s,status,run_file\n";
       for (std::size_t i = 0; i < results.size(); ++i) {
         f << i << ',' << keys[i];
-        for (const auto& n : names) f << ',' << (s.cases[i].count(n) ? s.cases[i].at(n) : "");
+        for (const auto& n : names) f << ',' << csvField(s.cases[i].count(n) ? s.cases[i].at(n) : "");
         char buf[128];
         std::snprintf(buf, sizeof buf, ",%.17g,%.17g,%lld,%lld,%.3f,", results[i].mu_M, results[i].S_c,
                       results[i].cycles, results[i].periodic, results[i].wall_s);

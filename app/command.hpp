@@ -31,4 +31,8 @@ std::unique_ptr<Command> makeCalibrateCommand();
 std::unique_ptr<Command> makeSweepCommand();
 std::unique_ptr<Command> makeOptimizeCommand();
 
+/// The whole command line: parses argv, runs the subcommand, returns the exit
+/// status (0 done, 1 failed, 2 bad input).
+int runGroove(int argc, char** argv);
+
 }  // namespace groove::app

@@ -92,6 +92,22 @@ void requireWritable(const std::string& name, const std::string& path) {
   require(name, !fs::is_directory(p), "'" + path + "' is a directory");
 }
 
+void requireCreatableDir(const std::string& name, const std::string& path) {
+  namespace fs = std::filesystem;
+  require(name, !path.empty(), "must be a directory path");
+  fs::path p(path);
+  if (fs::exists(p)) {
+    require(name, fs::is_directory(p), "'" + path + "' is not a directory");
+    require(name, access(p.c_str(), W_OK) == 0, "directory '" + path + "' is not writable");
+    return;
+  }
+  // created with its parents: the nearest existing ancestor must be a writable directory
+  fs::path up = fs::absolute(p).parent_path();
+  while (!fs::exists(up)) up = up.parent_path();
+  require(name, fs::is_directory(up) && access(up.c_str(), W_OK) == 0,
+          "'" + path + "' cannot be created: '" + up.string() + "' is not a writable directory");
+}
+
 AttributeMap parameterAttributes(const ParamRegistry& reg) {
   AttributeMap m;
   for (const auto& kv : reg.values())  // (no structured binding: clang 14 cannot capture one)

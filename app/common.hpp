@@ -34,6 +34,10 @@ void addBlockParameters(ParamRegistry& reg, Loading& l, DesignInput& d, Material
 /// exists and is writable). Creates nothing.
 void requireWritable(const std::string& name, const std::string& path);
 
+/// Throws ParameterError(name) unless `path` is a writable directory or one that
+/// can be created with its parents. Creates nothing.
+void requireCreatableDir(const std::string& name, const std::string& path);
+
 /// Attributes for /parameters: the registry's values plus code name and version.
 AttributeMap parameterAttributes(const ParamRegistry& reg);
 nlohmann::json toJson(const AttributeMap& m);

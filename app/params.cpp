@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 
@@ -19,6 +20,39 @@ std::string normalise(std::string k) {
 std::string withUnit(const std::string& help, const std::string& unit) {
   return unit.empty() ? help : help + " [" + unit + "]";
 }
+// No parameter takes NaN or an infinity (the "no bound" and "default" values are
+// 0 or -1), and an empty value is not a number: refused when parsed, before any
+// validation (CLI11 reads "" as the default and "inf" as a number). Magnitudes
+// are kept in [1e-100, 1e100] (or 0), so that the products and quotients the
+// models form of a few parameters stay finite in any consistent units.
+constexpr double kLargest = 1e100, kSmallest = 1e-100;
+std::string magnitudeError(double x) {
+  const double a = std::abs(x);
+  if (a != 0 && (a > kLargest || a < kSmallest))
+    return "magnitude outside the supported range [1e-100, 1e100] (or 0)";
+  return {};
+}
+CLI::Validator finiteNumber(const std::string& name) {
+  return CLI::Validator(
+      [name](std::string& s) -> std::string {
+        const std::string p = "parameter '" + name + "': ";
+        if (s.empty()) return p + "an empty value is not a number";
+        char* end = nullptr;
+        const double x = std::strtod(s.c_str(), &end);
+        if (end == s.c_str() || *end != '\0') return p + "'" + s + "' is not a number";
+        if (!std::isfinite(x)) return p + "'" + s + "' is not a finite number";
+        const std::string m = magnitudeError(x);
+        return m.empty() ? m : p + s + ": " + m;
+      },
+      "", "finite number");
+}
+CLI::Validator nonEmpty(const std::string& name) {
+  return CLI::Validator(
+      [name](std::string& s) -> std::string {
+        return s.empty() ? "parameter '" + name + "': an empty value is not an integer" : "";
+      },
+      "", "non-empty");
+}
 }  // namespace
 
 CLI::Option* ParamRegistry::add(const std::string& section, const std::string& name,
@@ -26,6 +60,7 @@ CLI::Option* ParamRegistry::add(const std::string& section, const std::string& n
   auto* o = cmd_.add_option("--" + name, *value, withUnit(help, unit))
                 ->capture_default_str()
                 ->type_name("FLOAT")
+                ->check(finiteNumber(name))
                 ->group(section);
   entries_.push_back({section, name, value, o});
   return o;
@@ -36,6 +71,7 @@ CLI::Option* ParamRegistry::add(const std::string& section, const std::string& n
   auto* o = cmd_.add_option("--" + name, *value, help)
                 ->capture_default_str()
                 ->type_name("INT")
+                ->check(nonEmpty(name))
                 ->group(section);
   entries_.push_back({section, name, value, o});
   return o;
@@ -103,9 +139,16 @@ void ParamRegistry::applyConfig() {
         [&](auto* p) {
           using T = std::remove_pointer_t<decltype(p)>;
           if constexpr (std::is_same_v<T, double>) {
-            if (auto v = node.value_exact<double>()) *p = *v;
-            else if (auto i = node.value_exact<int64_t>()) *p = double(*i);
-            else wrong("a number");
+            if (auto v = node.value_exact<double>()) {
+              if (!std::isfinite(*v)) wrong("a finite number");
+              if (!magnitudeError(*v).empty()) wrong("of magnitude in [1e-100, 1e100] (or 0)");
+              *p = *v;
+            } else if (auto i = node.value_exact<int64_t>()) {
+              if (!magnitudeError(double(*i)).empty()) wrong("of magnitude in [1e-100, 1e100] (or 0)");
+              *p = double(*i);
+            } else {
+              wrong("a number");
+            }
           } else if constexpr (std::is_same_v<T, int>) {
             auto i = node.value_exact<int64_t>();
             if (!i) wrong("an integer");
@@ -136,12 +179,12 @@ void ParamRegistry::applyConfig() {
       for (const auto& [k2, n2] : *tbl) {
         if (n2.is_table() || n2.is_array())
           throw ParameterError(std::string(k2.str()), "parameter '" + key + "." +
-                                                          std::string(k2.str()) +
-                                                          "' must be a single value");
+                                                          std::string(k2.str()) + "' in " +
+                                                          config_path_ + " must be a single value");
         apply(key, std::string(k2.str()), n2);
       }
     } else if (node.is_array()) {
-      throw ParameterError(key, "parameter '" + key + "' must be a single value");
+      throw ParameterError(key, "parameter '" + key + "' in " + config_path_ + " must be a single value");
     } else {
       apply("", key, node);
     }

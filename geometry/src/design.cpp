@@ -14,7 +14,8 @@ GrooveDesign GrooveDesign::fromGrooveWidth(double L, double W, double H, int nx,
   g.H = H;
   g.nx = nx;
   g.depth = depth;
-  require("nx", nx >= 1, "must be an integer >= 1 (got " + std::to_string(nx) + ")");
+  require("nx", nx >= 1 && nx <= kMaxPillars,
+          "must be an integer in [1, " + std::to_string(kMaxPillars) + "] (got " + std::to_string(nx) + ")");
   require("W", W, positive());
   require("groove-width", groove_width, halfOpen(0.0, W / nx));
   g.phi = groove_width * nx / W;
@@ -25,7 +26,8 @@ void GrooveDesign::validate() const {
   require("L", L, positive());
   require("W", W, positive());
   require("H", H, positive());
-  require("nx", nx >= 1, "must be an integer >= 1 (got " + std::to_string(nx) + ")");
+  require("nx", nx >= 1 && nx <= kMaxPillars,
+          "must be an integer in [1, " + std::to_string(kMaxPillars) + "] (got " + std::to_string(nx) + ")");
   require("phi", phi, halfOpen(0.0, 1.0));
   require("depth", depth, closedInterval(0.0, H));
 }

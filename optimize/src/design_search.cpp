@@ -19,8 +19,9 @@ void DesignBounds::validate(const GrooveDesign& b) const {
   require("min-groove", min_groove, openInterval(0.0, b.W));
   require("min-depth", min_depth, openInterval(0.0, b.H));
   require("max-depth", max_depth, Range{min_depth, b.H, true, true});
-  require("tol-lg", tol_lg, nonNegative());
-  require("tol-d", tol_d, nonNegative());
+  // A tolerance is a fraction of the feature it applies to.
+  require("tol-lg", tol_lg, Range{0.0, b.W / nx_max, false, true});
+  require("tol-d", tol_d, Range{0.0, b.H, false, true});
   require("min-groove", min_groove + min_pillar < b.W / nx_min,
           "min-groove + min-pillar must fit in W / nx-min");
 }

@@ -58,7 +58,13 @@ def index(sweep_dir):
     """Rows of a sweep's index.csv with the run file resolved (result columns last)."""
     rows = []
     with open(os.path.join(sweep_dir, "index.csv")) as f:
-        for r in csv.DictReader(f):
+        reader = csv.reader(f)
+        header = next(reader)
+        for row in reader:
+            r = dict(zip(header, row))
+            # status and run file are the last two columns (also in indices of
+            # groove 0.1.0+595d346, which left commas in list values unquoted)
+            r["status"], r["run_file"] = row[-2], row[-1]
             r["path"] = os.path.join(sweep_dir, r["run_file"])
             rows.append(r)
     return rows
@@ -90,8 +96,8 @@ def mu_closed_form(kap, pext, alpha, L=4.0, **kw):
 
 def pick_snapshots(run):
     """U_1..U_4 of the last cycle (as in the paper's Fig. 4) and animation frames.
-    U_1: S~ first reaches 0.05 after the surface re-stuck; U_3: the last slow
-    sample before the bulk slip (v_max <= 5 V, the analysis' S_onset); U_2 midway;
+    U_1: S~ first reaches 0.05 after the surface re-stuck (S~ at its least); U_3:
+    the last quasi-static sample before the bulk slip (v_max <= V); U_2 midway;
     U_4: the middle of the bulk slip (S~ = 1)."""
     U, S, vmax = run.ts["U"], run.ts["S_tilde"], run.ts["v_max"]
     ev = run.events["U"]
@@ -100,9 +106,9 @@ def pick_snapshots(run):
     V = run.num("V")
     on = int(np.searchsorted(U, ev[-1]))
     prev = int(np.searchsorted(U, ev[-2]))
-    restuck = prev + int(np.argmax(S[prev:on] < 0.5))
+    restuck = prev + int(np.argmin(S[prev:on]))  # the surface fully re-stuck
     i1 = restuck + int(np.argmax(S[restuck:on] >= 0.05))
-    slow = np.nonzero(vmax[i1:on] <= 5 * V)[0]
+    slow = np.nonzero(vmax[i1:on] <= V)[0]
     i3 = i1 + int(slow[-1]) if len(slow) else on - 1
     full = np.nonzero(S[on:] >= 1 - 1e-9)[0]
     iend = on + int(full[-1]) if len(full) else on

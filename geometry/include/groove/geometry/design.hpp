@@ -7,6 +7,9 @@
 
 namespace groove {
 
+/// Most pillars a design may have (a mesh needs two cells across each).
+inline constexpr int kMaxPillars = 256;
+
 struct GrooveDesign {
   double L = 4.0;      ///< length along the drive (y)
   double W = 1.0;      ///< width (x)
