@@ -91,6 +91,8 @@ class SimulateCommand : public Command {
     r.add("integrator", "tol", &implicit_.tol, "implicit: relative local-error tolerance", "-");
     r.add("integrator", "dt-initial", &implicit_.dt_initial, "implicit: first step", "time");
     r.add("integrator", "dt-max", &implicit_.dt_max, "implicit: largest step (0: L 1e-4 / V)", "time");
+    r.add("integrator", "dt-min", &implicit_.dt_min,
+          "implicit: a step rejected below this size fails the run with a diagnosis", "time");
     r.add("integrator", "newton-tol", &implicit_.newton_tol,
           "implicit: Newton stops at a full step below this times (V + max |v|)", "-");
     r.add("integrator", "rungs", &implicit_.rungs,
@@ -252,6 +254,9 @@ class SimulateCommand : public Command {
                   block.contact().nodes.size(), relaxed.open,
                   relaxed.plate_force / block.normalForce());
     say(buf);
+    if (relaxed.unsettled)
+      std::fprintf(stderr, "groove simulate: warning: the relaxation's stick/slip sets cycled; %d contact "
+                   "nodes were still flipping (the push starts from the last equilibrium)\n", relaxed.unsettled);
     std::unique_ptr<Integrator> integrator;
     StableStep st;
     double dt_report = 0;
@@ -308,6 +313,7 @@ class SimulateCommand : public Command {
       throw ParameterError("resume", std::string("parameter 'resume': ") + e.what());
     }
     if (tty) std::fprintf(stderr, "\n");
+    if (!res.energy_warning.empty()) std::fprintf(stderr, "groove simulate: warning: %s\n", res.energy_warning.c_str());
     if (res.interrupted) {
       std::fprintf(stderr, "groove simulate: %s; continue with --resume %s\n", res.stop_reason.c_str(),
                    checkpoint_.c_str());
@@ -338,6 +344,7 @@ class SimulateCommand : public Command {
                              {"S_c_second", orNull(sc2)}, {"order", error_order_}};
     }
     j["stop_reason"] = res.stop_reason;
+    j["energy_warning"] = res.energy_warning;
     j["finished"] = res.finished;
     j["diverged"] = res.diverged;
     j["steps"] = res.steps;
@@ -358,7 +365,7 @@ class SimulateCommand : public Command {
     j["nodes"] = block.mesh().numNodes();
     j["tetrahedra"] = block.mesh().numTets();
     j["half"] = mesh_.half;
-    j["relaxation"] = {{"iterations", relaxed.iterations},
+    j["relaxation"] = {{"iterations", relaxed.iterations}, {"unsettled", relaxed.unsettled},
                        {"slipping", relaxed.slipping},
                        {"open", relaxed.open},
                        {"FT_FN", relaxed.plate_force / block.normalForce()}};
@@ -386,6 +393,7 @@ class SimulateCommand : public Command {
                          {"wall_s", res.wall_s},
                          {"stop_reason", res.stop_reason},
                          {"energy_residual", e.relativeResidual()},
+                         {"energy_warning", res.energy_warning},
                          {"energy_kinetic", e.kinetic},
                          {"energy_elastic", e.elastic},
                          {"energy_viscous", e.viscous},

@@ -59,6 +59,7 @@ std::unique_ptr<Command> parsedSimulate(CLI::App& app, const CaseInputs& c, cons
   cmd->setup(app);
   std::vector<std::string> args;
   for (const auto& [k, v] : c) {
+    if (k == "label") continue;  // the index's name for the case, not an input
     if (v == "true") { args.push_back("--" + k); continue; }
     if (v == "false") continue;
     args.push_back("--" + k);

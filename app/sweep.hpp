@@ -13,7 +13,8 @@
 namespace groove::app {
 
 /// One case: simulate parameters as (name, value text), e.g. {"phi", "0.5"}.
-/// A boolean flag is given as "true" / "false".
+/// A boolean flag is given as "true" / "false"; "label" names the case in the
+/// index and is not an input (it does not enter the cache key).
 using CaseInputs = std::map<std::string, std::string>;
 
 struct CaseResult {

@@ -36,3 +36,13 @@ if(GROOVE_FUZZ_BINARY)
   set_tests_properties(fuzz_config_bounded PROPERTIES TIMEOUT 300)
   file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz/corpus)
 endif()
+
+# The smallest paper study end to end on a tiny mesh (H/4, 3 cycles): its sweeps,
+# the snapshot pass and every picture, so the study scripts cannot rot.
+if(TARGET groove)
+  add_test(NAME study_traces_quick
+           COMMAND ${CMAKE_COMMAND} -E env QUICK=1 OUT=${CMAKE_CURRENT_BINARY_DIR}/study_quick
+                   GROOVE=$<TARGET_FILE:groove>
+                   bash -c "rm -rf \"$OUT\" && ${PROJECT_SOURCE_DIR}/studies/paper/traces.sh && for f in fig2_friction_trace.png fig4_slip_maps.png fig4_precursor.gif fig5_precursor_area.png fig8_stress_maps.png fig15_acceleration.png traces_summary.json; do test -s \"$OUT/$f\" || { echo missing $f; exit 1; }; done")
+  set_tests_properties(study_traces_quick PROPERTIES TIMEOUT 600)
+endif()

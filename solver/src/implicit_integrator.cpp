@@ -336,7 +336,12 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
       fresh = false;
     }
     stats_.t_newton += now() - tn;
-    if (!converged) return false;
+    if (!converged) {
+      Eigen::Index a = 0;
+      H.cwiseAbs().maxCoeff(&a);  // where the friction balance is worst
+      if (H.size() > 0) worst_dof_ = face_[xface_[a]];
+      return false;
+    }
     Eigen::VectorXd wt = Eigen::VectorXd::Zero(nt);
     for (int a = 0; a < nx; ++a) wt[xface_[a]] = vc[a];
     const Eigen::VectorXd vb = F.schur.expand(y, wt);
@@ -383,8 +388,12 @@ double ImplicitIntegrator::errorNorm(double h, double d, const Stage& s0, const 
   double err = 0;
   auto account = [&](int dof, double ev) {
     const double eq = rq[dof] + d * ev;
-    err = std::max(err, std::abs(eq) / (atol_q + opt_.tol * std::abs(s1.q[dof])));
-    err = std::max(err, std::abs(ev) / (atol_v + opt_.tol * std::abs(s1.v[dof])));
+    const double e = std::max(std::abs(eq) / (atol_q + opt_.tol * std::abs(s1.q[dof])),
+                              std::abs(ev) / (atol_v + opt_.tol * std::abs(s1.v[dof])));
+    if (!(e <= err)) {  // (a NaN is the worst)
+      err = std::isfinite(e) ? e : INFINITY;
+      worst_dof_ = dof;
+    }
   };
   for (int i = 0; i < nb; ++i) account(bulk_[i], eb[i]);
   for (int a = 0; a < nx; ++a) account(face_[xface_[a]], ex[a]);
@@ -409,8 +418,17 @@ void ImplicitIntegrator::step() {
       h_ = quantize(ctl_.reject(h, err));
       if (h_ < opt_.dt_min) {
         std::ostringstream s;
-        s << "step size fell below dt-min = " << opt_.dt_min << " at t = " << t_ << " ("
-          << (ok ? "error control" : "Newton did not converge") << ")";
+        s << "step size fell below dt-min = " << opt_.dt_min << " at step " << stats_.accepted + 1
+          << ", t = " << t_ << " ("
+          << (ok ? "error control: the local error is largest" : "the contact-face Newton did not converge; "
+                                                                  "its residual is largest");
+        if (worst_dof_ >= 0) {
+          const int n = worst_dof_ / 3;
+          const auto x = block_.mesh().nodes.row(n);
+          s << " at dof u_" << "xyz"[worst_dof_ % 3] << " of node " << n << ", (x, y, z) = (" << x(0)
+            << ", " << x(1) << ", " << x(2) << ")";
+        }
+        s << ")";
         diagnosis_ = s.str();
         return;
       }

@@ -182,8 +182,13 @@ RelaxationResult relax(const BlockModel& block, const RelaxationOptions& opt) {
       }
     }
     if (flips == 0) break;
-    if (round == 50)
-      throw std::runtime_error("relaxation: stick/slip sets did not settle after the Uzawa stage");
+    if (round == 50) {
+      // The sets cycle (seen at nu = 0.49: a few edge nodes flip back and forth).
+      // The last solve is an equilibrium with these sets; the push corrects the
+      // few nodes on the wrong side of mu_S within its first steps.
+      r.unsettled = flips;
+      break;
+    }
   }
   for (int i = 0; i < nc; ++i) {
     r.slipping += r.state[i] == 's';

@@ -109,6 +109,15 @@ SimulationResult runStickSlip(const BlockModel& block, Integrator& in,
     if (res.steps % 1000 == 0) {
       // Energy blow-up: kinetic energy far above everything that flowed in.
       const Energies e = in.energies();
+      if (res.energy_warning.empty() && opt.energy_check_tol > 0 && std::abs(e.plate_work) > 0 &&
+          e.relativeResidual() > opt.energy_check_tol) {
+        char buf[256];
+        std::snprintf(buf, sizeof buf,
+                      "the energy balance residual %.3g of the plate work exceeds %.3g from step %ld "
+                      "(t = %.6g, U/L = %.4g) on", e.relativeResidual(), opt.energy_check_tol,
+                      in.steps(), in.t(), s.U / block.design().L);
+        res.energy_warning = buf;
+      }
       const double budget = std::abs(e.initial) + std::abs(e.plate_work) + std::abs(e.pressure_work);
       if (e.kinetic > 10.0 * budget) {
         res.diverged = true;

@@ -9,3 +9,5 @@ target_include_directories(test_checkpoint SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS}
 add_dependencies(test_checkpoint groove)
 groove_add_test(test_bad_input SOURCES test_bad_input.cpp LIBS groove_cli)
 add_dependencies(test_bad_input groove)
+groove_add_test(test_stress SOURCES test_stress.cpp LIBS groove::solver)
+add_dependencies(test_stress groove)

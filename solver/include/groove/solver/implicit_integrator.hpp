@@ -123,6 +123,7 @@ class ImplicitIntegrator : public Integrator {
   double visc_power_ = 0, fric_power_ = 0;  // v C v and friction power at t_n (v = 0 at start)
   ImplicitStats stats_;
   std::string diagnosis_;
+  int worst_dof_ = -1;  // where the last rejected step was worst, for the diagnosis
 };
 
 }  // namespace groove

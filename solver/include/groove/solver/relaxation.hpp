@@ -28,6 +28,7 @@ struct RelaxationResult {
   std::vector<char> state;  ///< per contact node: 'c' stuck, 's' slipping, 'o' open
   int iterations = 0, factorizations = 0;
   int slipping = 0, open = 0;
+  int unsettled = 0;        ///< nodes still flipping when the active-set loop gave up (0: settled)
   double plate_force = 0;   ///< F_T at U = 0 (whole block)
 };
 

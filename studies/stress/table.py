@@ -1,0 +1,52 @@
+"""The stress-matrix table (markdown) from a stress sweep directory.
+  table.py OUT     (OUT/index.csv and OUT/runs/*.h5 from studies/stress/run.sh)"""
+import csv
+import math
+import os
+import sys
+
+import h5py
+
+out = sys.argv[1]
+rows = []
+with open(os.path.join(out, "index.csv")) as f:
+    reader = csv.reader(f)
+    head = next(reader)
+    for row in reader:
+        r = dict(zip(head, row))
+        r["status"], r["run_file"] = row[-2], row[-1]
+        rows.append(r)
+
+
+def summary(path):
+    with h5py.File(path, "r") as h:
+        s = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in h["summary"].attrs.items()}
+        finite = all(bool(h["timeseries"][k][()].size == 0 or
+                          math.isfinite(float(abs(h["timeseries"][k][()]).max())))
+                     for k in ("FT_FN", "S_tilde", "v_max"))
+    return s, finite
+
+
+print("| case | outcome | cycles | mu_M | S_c | energy residual | steps | wall s |")
+print("|---|---|---|---|---|---|---|---|")
+ref = None
+results = {}
+for r in rows:
+    path = os.path.join(out, r["run_file"])
+    if not os.path.isfile(path):
+        print("| %s | no run file (%s) | | | | | | |" % (r.get("label", r["case"]), r["status"]))
+        continue
+    s, finite = summary(path)
+    mu = float(s["mu_M"])
+    results[r.get("label")] = mu
+    outcome = s["stop_reason"] + ("" if finite else " -- NON-FINITE VALUES")
+    print("| %s | %s | %d%s | %s | %s | %.1e | %d | %.1f |" % (
+        r.get("label", r["case"]), outcome, int(s["cycles"]), " (periodic)" if int(s["periodic"]) else "",
+        "%.5f" % mu if math.isfinite(mu) else "-", "%.4f" % float(s["S_c"]) if math.isfinite(float(s["S_c"])) else "-",
+        float(s["energy_residual"]), int(s["steps"]), float(s["wall_s"])))
+ref = results.get("reference")
+if ref is not None:
+    print()
+    for lab in ("tol = 1e-1", "tol = 1e-5"):
+        if lab in results and math.isfinite(results[lab]):
+            print("mu_M at %s differs from tol = 1e-3 by %.2e (relative)." % (lab, abs(results[lab] - ref) / ref))
