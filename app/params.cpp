@@ -126,6 +126,8 @@ void ParamRegistry::applyConfig() {
 
   auto apply = [&](const std::string& table, const std::string& raw_key, const toml::node& node) {
     const std::string key = normalise(raw_key);
+    if (key.empty())  // found by the fuzz target: '' = 1 is a valid TOML key
+      throw ParameterError("config", "parameter 'config': " + config_path_ + " has an empty key");
     const std::string where = table.empty() ? key : table + "." + key;
     Entry* e = find(key);
     if (!e || (!table.empty() && e->section != table) || key == "config" )
@@ -170,6 +172,8 @@ void ParamRegistry::applyConfig() {
 
   for (const auto& [k, node] : root) {
     const std::string key(k.str());
+    if (key.empty())
+      throw ParameterError("config", "parameter 'config': " + config_path_ + " has an empty key");
     if (const auto* tbl = node.as_table()) {
       bool known_section = false;
       for (const auto& e : entries_) known_section |= e.section == key;

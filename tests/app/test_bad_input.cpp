@@ -230,7 +230,8 @@ TEST_F(Cli, MalformedAndTruncatedToml) {
   const std::string good = "pext = 0.003\n[design]\nphi = 0.5\ndepth = 0.25\n[material]\nnu = 0.34\n";
   for (const char* bad : {"pext = \n", "[material\nnu = 0.3\n", "pext = 0.003\npext = 0.004\n",
                           "\x01\xff\xfe garbage", "pext = 0.003 0.004\n", "[[design]]\nphi = 0.5\n",
-                          "unknown_key = 1\n", "[unknown_table]\nx = 1\n"}) {
+                          "unknown_key = 1\n", "[unknown_table]\nx = 1\n",
+                          "'' = 1\n" /* found by the fuzz target */}) {
     write("c.toml", bad);
     const Result r = callGroove(dir_, "simulate --check --config c.toml");
     EXPECT_EQ(r.status, 2) << bad << "\n" << r.err;
