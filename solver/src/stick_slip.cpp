@@ -27,7 +27,10 @@ StickSlipAnalysis::StickSlipAnalysis(StickSlipOptions opt) : opt_(opt) {
 
 bool StickSlipAnalysis::add(const Sample& s) {
   const bool full = s.S_tilde >= 1.0 - opt_.full_slip_tol;
-  if (!have_sample_ || s.FT_FN > current_.mu_peak) {
+  // The peak before the bulk slip (up to its onset sample): during the slip,
+  // contact nodes landing on the substrate give the plate short impulses whose
+  // F_T/F_N grows as the step shrinks (3.66 at tol = 1e-5, dt = 1.5e-8).
+  if (!in_slip_ && (!have_sample_ || s.FT_FN > current_.mu_peak)) {
     current_.mu_peak = s.FT_FN;
     current_.U_peak = s.U;
   }

@@ -8,7 +8,8 @@
 // * A bulk slip starts when S~ reaches 1 (within `full_slip_tol`) and ends when
 //   S~ falls back below `rearm_level` (the surface has re-stuck).
 // * A cycle is the window from the end of the previous bulk slip (or the start
-//   of the run) to the end of this one; mu_peak is the maximum of F_T/F_N in it.
+//   of the run) to the end of this one; mu_peak is the maximum of F_T/F_N in it
+//   up to the onset of the bulk slip (not the impulses of the slip itself).
 // * A bounded rapid precursor (BRP) peak is a local maximum of S~ below 1 after
 //   which S~ drops by at least `peak_drop`. S_onset is S~ at the last sample
 //   before the bulk slip at which the precursor was still slow (v_max <= v_rapid).
