@@ -1,21 +1,16 @@
 """The stress-matrix table (markdown) from a stress sweep directory.
   table.py OUT     (OUT/index.csv and OUT/runs/*.h5 from studies/stress/run.sh)"""
-import csv
 import math
 import os
 import sys
 
 import h5py
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "paper"))
+import paperlib  # noqa: E402  (the sweep-index reader)
+
 out = sys.argv[1]
-rows = []
-with open(os.path.join(out, "index.csv")) as f:
-    reader = csv.reader(f)
-    head = next(reader)
-    for row in reader:
-        r = dict(zip(head, row))
-        r["status"], r["run_file"] = row[-2], row[-1]
-        rows.append(r)
+rows = paperlib.index(out)
 
 
 def summary(path):
@@ -32,7 +27,7 @@ print("|---|---|---|---|---|---|---|---|")
 ref = None
 results = {}
 for r in rows:
-    path = os.path.join(out, r["run_file"])
+    path = r["path"]
     if not os.path.isfile(path):
         print("| %s | no run file (%s) | | | | | | |" % (r.get("label", r["case"]), r["status"]))
         continue
@@ -40,6 +35,8 @@ for r in rows:
     mu = float(s["mu_M"])
     results[r.get("label")] = mu
     outcome = s["stop_reason"] + ("" if finite else " -- NON-FINITE VALUES")
+    if s.get("energy_warning"):
+        outcome += "; diagnosed: " + s["energy_warning"]
     print("| %s | %s | %d%s | %s | %s | %.1e | %d | %.1f |" % (
         r.get("label", r["case"]), outcome, int(s["cycles"]), " (periodic)" if int(s["periodic"]) else "",
         "%.5f" % mu if math.isfinite(mu) else "-", "%.4f" % float(s["S_c"]) if math.isfinite(float(s["S_c"])) else "-",
