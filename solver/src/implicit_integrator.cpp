@@ -490,6 +490,12 @@ void ImplicitIntegrator::step() {
       ++stats_.contact_switches;
       classify();
     }
+    if (!landed.empty()) {
+      // A landing is an inelastic impact: the energy it removes (the kinetic energy
+      // of v_z, the elastic energy of the small penetration) is work of the contact.
+      const double before = block_.elasticEnergy(s1.q) + block_.kineticEnergy(s1.v);
+      e_.contact_work += block_.elasticEnergy(q_) + block_.kineticEnergy(v_) - before;
+    }
     a_ = s1.a;
     for (int dof : landed) a_[dof] = 0;
     FT_ = FT1;

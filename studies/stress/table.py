@@ -22,14 +22,14 @@ def summary(path):
     return s, finite
 
 
-print("| case | outcome | cycles | mu_M | S_c | energy residual | steps | wall s |")
-print("|---|---|---|---|---|---|---|---|")
+print("| case | outcome | cycles | mu_M | S_c | energy residual | contact work | steps | wall s |")
+print("|---|---|---|---|---|---|---|---|---|")
 ref = None
 results = {}
 for r in rows:
     path = r["path"]
     if not os.path.isfile(path):
-        print("| %s | no run file (%s) | | | | | | |" % (r.get("label", r["case"]), r["status"]))
+        print("| %s | no run file (%s) | | | | | | | |" % (r.get("label", r["case"]), r["status"]))
         continue
     s, finite = summary(path)
     mu = float(s["mu_M"])
@@ -37,10 +37,11 @@ for r in rows:
     outcome = s["stop_reason"] + ("" if finite else " -- NON-FINITE VALUES")
     if s.get("energy_warning"):
         outcome += "; diagnosed: " + s["energy_warning"]
-    print("| %s | %s | %d%s | %s | %s | %.1e | %d | %.1f |" % (
+    print("| %s | %s | %d%s | %s | %s | %.1e | %.1e | %d | %.1f |" % (
         r.get("label", r["case"]), outcome, int(s["cycles"]), " (periodic)" if int(s["periodic"]) else "",
         "%.5f" % mu if math.isfinite(mu) else "-", "%.4f" % float(s["S_c"]) if math.isfinite(float(s["S_c"])) else "-",
-        float(s["energy_residual"]), int(s["steps"]), float(s["wall_s"])))
+        float(s["energy_residual"]), float(s["work_contact"]) / max(abs(float(s["work_plate"])), 1e-300),
+        int(s["steps"]), float(s["wall_s"])))
 ref = results.get("reference")
 if ref is not None:
     print()
