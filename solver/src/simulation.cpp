@@ -44,6 +44,7 @@ SimulationResult runStickSlip(const BlockModel& block, Integrator& in,
   std::size_t next_snapshot = 0;
   double next_periodic = opt.snapshot_every > 0 ? 0.0 : INFINITY;
   double wall_before = 0;  // of the parts of the run before a resume
+  std::string first_break;  // where the energy balance first broke energy_check_tol
   auto last_checkpoint = t0;
 
   // A checkpoint holds everything the loop below carries from one step to the next.
@@ -58,6 +59,7 @@ SimulationResult runStickSlip(const BlockModel& block, Integrator& in,
     a.put("loop.next_snapshot", (long long)next_snapshot);
     a.put("loop.next_periodic", next_periodic);
     a.put("loop.wall_s", wall_before + std::chrono::duration<double>(clock::now() - t0).count());
+    a.put("loop.first_break", first_break);
     a.write(opt.checkpoint_path);
     ++res.checkpoints;
   };
@@ -73,6 +75,7 @@ SimulationResult runStickSlip(const BlockModel& block, Integrator& in,
     next_snapshot = std::size_t(a.integer("loop.next_snapshot"));
     next_periodic = a.real("loop.next_periodic");
     wall_before = a.real("loop.wall_s");
+    first_break = a.text("loop.first_break");
   } else {
     last = in.observe();
     analysis.add(last);
@@ -109,14 +112,12 @@ SimulationResult runStickSlip(const BlockModel& block, Integrator& in,
     if (res.steps % 1000 == 0) {
       // Energy blow-up: kinetic energy far above everything that flowed in.
       const Energies e = in.energies();
-      if (res.energy_warning.empty() && opt.energy_check_tol > 0 && std::abs(e.plate_work) > 0 &&
+      if (first_break.empty() && opt.energy_check_tol > 0 && std::abs(e.plate_work) > 0 &&
           e.relativeResidual() > opt.energy_check_tol) {
-        char buf[256];
-        std::snprintf(buf, sizeof buf,
-                      "the energy balance residual %.3g of the plate work exceeds %.3g from step %ld "
-                      "(t = %.6g, U/L = %.4g) on", e.relativeResidual(), opt.energy_check_tol,
-                      in.steps(), in.t(), s.U / block.design().L);
-        res.energy_warning = buf;
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "step %ld (t = %.6g, U/L = %.4g, residual %.3g)", in.steps(),
+                      in.t(), s.U / block.design().L, e.relativeResidual());
+        first_break = buf;
       }
       const double budget = std::abs(e.initial) + std::abs(e.plate_work) + std::abs(e.pressure_work);
       if (e.kinetic > 10.0 * budget) {
@@ -171,6 +172,15 @@ SimulationResult runStickSlip(const BlockModel& block, Integrator& in,
   if (run && last.t != in.t() && !res.interrupted) run->addSample(in.observe(), in.lastDt());
   res.t = in.t();
   res.energy_residual = in.energies().relativeResidual();
+  // Judged at the end (early in a run the plate work is tiny and the ratio noisy);
+  // where it first broke says where to look.
+  if (opt.energy_check_tol > 0 && res.energy_residual > opt.energy_check_tol) {
+    char buf[320];
+    std::snprintf(buf, sizeof buf, "the energy balance residual %.3g of the plate work exceeds %.3g; it "
+                  "first did at %s", res.energy_residual, opt.energy_check_tol,
+                  first_break.empty() ? "the end" : first_break.c_str());
+    res.energy_warning = buf;
+  }
   res.wall_s = wall_before + std::chrono::duration<double>(clock::now() - t0).count();
   return res;
 }

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Figs. 3, 6, 7, 10 and 11: mu_M and S_c against d for phi = 0, 0.25, 0.5, 0.75 at
+# Figs. 3, 6, 7, 10 and 11: mu_M and S_c against d = 0.05..0.5 for phi = 0, 0.25, 0.5, 0.75 at
 # P_ext = 0.003 and 0.006 (L/H = 4), mu_M against S_c, and both against kappa with
 # the closed form at the paper's alpha = 0.2 and at alpha calibrated on these runs.
 # A subset is re-run at FINE_DX to show how far the mesh moves the numbers.
@@ -7,7 +7,7 @@
 source "$(dirname "$0")/common.sh"
 L="${L:-4}"
 NAME="${NAME:-grid}"
-if [ "$QUICK" = 1 ]; then PHIS=0,0.5; DEPTHS=0.5; PEXTS=0.003; else PHIS=0,0.25,0.5,0.75; DEPTHS=0.1,0.25,0.5; PEXTS="${PEXTS:-0.003,0.006}"; fi
+if [ "$QUICK" = 1 ]; then PHIS=0,0.5; DEPTHS=0.5; PEXTS=0.003; else PHIS=0,0.25,0.5,0.75; DEPTHS="${DEPTHS:-0.05,0.1,0.25,0.5}"; PEXTS="${PEXTS:-0.003,0.006}"; fi
 header() {
   printf '[sweep]\nmode = "list"\n[base]\nL = %s\nnx = 1\ndx = %s\ncycles = %s\nu-max = %s\n' \
     "$L" "$1" "$CYCLES" "$(echo "$L" | awk '{print 0.02 * $1}')"

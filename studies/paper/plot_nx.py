@@ -1,4 +1,5 @@
-"""Fig. 14: S_c and mu_M against n_x from nx.sh.  plot_nx.py OUT"""
+"""Fig. 14: S_c and mu_M against n_x from nx.sh.
+  plot_nx.py OUT [OUT2 ...]   (each OUT/nx a sweep at one mesh; the picture goes to the first OUT)"""
 import json
 import os
 import sys
@@ -11,23 +12,30 @@ import matplotlib.pyplot as plt
 import paperlib as pl
 
 out = sys.argv[1]
-runs = pl.runs(os.path.join(out, "nx"))
-mu_s, mu_k = runs[0].num("mu-s"), runs[0].num("mu-k")
 fig, axes = plt.subplots(1, 2, figsize=(9, 3.6))
 summary = []
-for p in sorted({r.num("pext") for r in runs}):
-    rs = sorted([r for r in runs if r.num("pext") == p], key=lambda r: r.num("nx"))
-    nx = [int(r.num("nx")) for r in rs]
-    axes[0].plot(nx, [r.S_c for r in rs], "o-", label="P_ext = %g" % p)
-    axes[1].plot(nx, [r.mu_M for r in rs], "o-", label="P_ext = %g" % p)
-    summary += [dict(pext=p, nx=n, mu_M=r.mu_M, S_c=r.S_c, wall_s=float(r.summary["wall_s"])) for n, r in zip(nx, rs)]
+for k, d in enumerate(sys.argv[1:]):
+    runs = pl.runs(os.path.join(d, "nx"))
+    mu_s, mu_k = runs[0].num("mu-s"), runs[0].num("mu-k")
+    dx = runs[0].num("dx")
+    for p in sorted({r.num("pext") for r in runs}):
+        rs = sorted([r for r in runs if r.num("pext") == p], key=lambda r: r.num("nx"))
+        nx = [int(r.num("nx")) for r in rs]
+        style = ("o-", "s--", "^:")[k % 3]
+        label = "P_ext = %g, dx = %.4g" % (p, dx)
+        axes[0].plot(nx, [r.S_c for r in rs], style, label=label)
+        axes[1].plot(nx, [r.mu_M for r in rs], style, label=label)
+        summary += [dict(pext=p, nx=n, dx=dx, mu_M=r.mu_M, S_c=r.S_c, wall_s=float(r.summary["wall_s"]))
+                    for n, r in zip(nx, rs)]
 axes[1].axhline(mu_s, ls=":", color="gray")
 axes[1].axhline(mu_k, ls="--", color="gray")
 axes[0].set(xlabel="n_x", ylabel="S_c")
+for ax in axes:
+    ax.set_xticks(sorted({d["nx"] for d in summary}))
 axes[1].set(xlabel="n_x", ylabel="mu_M")
 for ax in axes:
     ax.legend(fontsize=7)
-fig.suptitle("Fig. 14: phi = 0.5, d = 0.5, L/H = 4, dx = %.4g" % runs[0].num("dx"), fontsize=9)
+fig.suptitle("Fig. 14: phi = 0.5, d = 0.5, L/H = 4", fontsize=9)
 fig.tight_layout()
 fig.savefig(os.path.join(out, "fig14_nx.png"), dpi=130)
 with open(os.path.join(out, "nx_summary.json"), "w") as f:

@@ -46,7 +46,7 @@ TEST_P(StressRun, StaysFiniteAndConservesEnergy) {
   const std::string warning =
       std::get<std::string>(groove::readAttribute(f.string(), "/summary", "energy_warning"));
   if (attr(f, "energy_residual") >= 0.01) {
-    EXPECT_NE(warning.find("from step"), std::string::npos) << "no diagnosis for an energy residual of "
+    EXPECT_NE(warning.find("first did at"), std::string::npos) << "no diagnosis for an energy residual of "
                                                             << attr(f, "energy_residual");
     EXPECT_NE(r.err.find("energy balance"), std::string::npos) << r.err;
   }
@@ -82,4 +82,17 @@ TEST_F(Cli, MuMIsStableUnderTheTolerance) {
   ASSERT_EQ(b.status, 0) << b.err;
   const double ma = attr(dir_ / "a.h5", "mu_M"), mb = attr(dir_ / "b.h5", "mu_M");
   EXPECT_LT(std::abs(ma - mb), 5e-3 * mb) << ma << " vs " << mb;
+}
+
+TEST_F(Cli, ABrokenEnergyBalanceIsDiagnosed) {
+  // A Newton stopped at 10% of the velocities and a loose error control: the
+  // balance misses by several percent, and the run must say so (stderr and run file).
+  const Result r = run(kBase + " --depth 0.5 --newton-tol 0.1 --tol 0.5 --out run.h5");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const fs::path f = dir_ / "run.h5";
+  ASSERT_GT(attr(f, "energy_residual"), 0.01) << "the sloppy run closed its balance: pick a sloppier one";
+  const std::string warning =
+      std::get<std::string>(groove::readAttribute(f.string(), "/summary", "energy_warning"));
+  EXPECT_NE(warning.find("exceeds 0.01"), std::string::npos) << warning;
+  EXPECT_NE(r.err.find("energy balance"), std::string::npos) << r.err;
 }

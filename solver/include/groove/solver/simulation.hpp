@@ -47,8 +47,9 @@ struct SimulationResult {
   long steps = 0;
   double wall_s = 0, t = 0;  ///< wall_s: of the whole run, resumed parts included
   double energy_residual = 0;  ///< relative, at the end
-  /// When the energy balance first broke energy_check_tol: by how much, at which
-  /// step, time and plate displacement (empty while it held).
+  /// When the energy balance misses by more than energy_check_tol at the end: by
+  /// how much, and the step, time and plate displacement where it first did (empty
+  /// when it held).
   std::string energy_warning;
 };
 
