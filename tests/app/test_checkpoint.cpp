@@ -167,3 +167,18 @@ TEST_F(Cli, ThreadCountDoesNotChangeMuM) {
   ASSERT_TRUE(std::isfinite(m1));
   EXPECT_LE(std::abs(m1 - m2), 1e-9 * std::abs(m1)) << m1 << " vs " << m2;
 }
+
+TEST_F(Cli, ExplicitRunResumesExactly) {
+  // The reference integrator checkpoints every step's state the same way.
+  const std::string ex = "simulate --integrator explicit --phi 0 --dx 0.25 --max-steps 40000 --checkpoint-every 0";
+  ASSERT_EQ(run(ex + " --out ref.h5").status, 0);
+  const pid_t pid = spawn(dir_, ex + " --out run.h5");
+  std::this_thread::sleep_for(std::chrono::milliseconds(900));  // 40,000 steps take a few seconds
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_EQ(WEXITSTATUS(status), 128 + SIGTERM) << "the run finished before SIGTERM came";
+  ASSERT_EQ(run(ex + " --resume run.h5").status, 0);
+  EXPECT_EQ(groove::readDataset((dir_ / "ref.h5").string(), "/timeseries/FT_FN"),
+            groove::readDataset((dir_ / "run.h5").string(), "/timeseries/FT_FN"));
+}
