@@ -308,8 +308,7 @@ class SimulateCommand : public Command {
     SimulationResult res;
     try {
       res = runStickSlip(block, in, sim_, analysis, out_.empty() ? nullptr : &runfile, progress);
-    } catch (const std::runtime_error& e) {
-      if (!resume_state_) throw;
+    } catch (const CheckpointError& e) {
       throw ParameterError("resume", std::string("parameter 'resume': ") + e.what());
     }
     if (tty) std::fprintf(stderr, "\n");

@@ -64,18 +64,22 @@ SimulationResult runStickSlip(const BlockModel& block, Integrator& in,
     ++res.checkpoints;
   };
   if (opt.resume) {
-    const StateArchive& a = *opt.resume;
-    in.load(a);
-    analysis.load(a);
-    if (run) run->load(a);
-    res.steps = long(a.integer("loop.steps"));
-    const auto& l = a.array("loop.last");
-    if (l.size() != 5) throw std::runtime_error("checkpoint: loop.last has another layout");
-    last = Sample{l[0], l[1], l[2], l[3], l[4]};
-    next_snapshot = std::size_t(a.integer("loop.next_snapshot"));
-    next_periodic = a.real("loop.next_periodic");
-    wall_before = a.real("loop.wall_s");
-    first_break = a.text("loop.first_break");
+    try {
+      const StateArchive& a = *opt.resume;
+      in.load(a);
+      analysis.load(a);
+      if (run) run->load(a);
+      res.steps = long(a.integer("loop.steps"));
+      const auto& l = a.array("loop.last");
+      if (l.size() != 5) throw std::runtime_error("checkpoint: loop.last has another layout");
+      last = Sample{l[0], l[1], l[2], l[3], l[4]};
+      next_snapshot = std::size_t(a.integer("loop.next_snapshot"));
+      next_periodic = a.real("loop.next_periodic");
+      wall_before = a.real("loop.wall_s");
+      first_break = a.text("loop.first_break");
+    } catch (const std::runtime_error& e) {
+      throw CheckpointError(e.what());
+    }
   } else {
     last = in.observe();
     analysis.add(last);

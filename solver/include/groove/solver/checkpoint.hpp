@@ -8,12 +8,19 @@
 // stored bit for bit: a resumed run continues exactly where the saved one was.
 #include <Eigen/Core>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "groove/solver/run_file.hpp"
 
 namespace groove {
+
+/// A checkpoint that does not fit the run it is loaded into (another mesh, another
+/// integrator, a missing entry).
+struct CheckpointError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 class StateArchive {
  public:
