@@ -23,8 +23,8 @@ struct Flag {
 };
 
 // Base arguments that make each subcommand valid and cheap; the flag under test
-// is appended (CLI11 takes the last value of a repeated option? no: it refuses
-// repeats, so the base never sets a flag that is tried).
+// is appended (CLI11 refuses a repeated option, so the base sets no flag that is
+// tried: the skipped ones).
 struct Command {
   std::string name, base;
   std::set<std::string> skip;  // flags that do work rather than take values
