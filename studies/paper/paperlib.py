@@ -71,6 +71,10 @@ def index(sweep_dir):
 
 
 def runs(sweep_dir):
+    """The finished runs of a sweep (those of its runs/ folder while it has no index yet)."""
+    if not os.path.isfile(os.path.join(sweep_dir, "index.csv")):
+        import glob
+        return [Run(p) for p in sorted(glob.glob(os.path.join(sweep_dir, "runs", "*.h5")))]
     return [Run(r["path"]) for r in index(sweep_dir) if r["status"] in ("done", "cached")]
 
 
