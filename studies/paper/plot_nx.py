@@ -29,7 +29,7 @@ for k, d in enumerate(sys.argv[1:]):
                     for n, r in zip(nx, rs)]
 axes[1].axhline(mu_s, ls=":", color="gray")
 axes[1].axhline(mu_k, ls="--", color="gray")
-axes[0].set(xlabel="n_x", ylabel="S_c")
+axes[0].set(xlabel="n_x", ylabel="S_c", ylim=(0, 1.05))
 for ax in axes:
     ax.set_xticks(sorted({d["nx"] for d in summary}))
 axes[1].set(xlabel="n_x", ylabel="mu_M")
