@@ -1,0 +1,27 @@
+#pragma once
+// The implicit integrator's cached factorization for one step size (private to
+// solver/src: implicit_integrator.cpp steps with it, implicit_state.cpp saves
+// and restores which ones exist).
+#include <Eigen/Dense>
+#include <string>
+
+#include "groove/solver/implicit_integrator.hpp"
+#include "groove/solver/schur_factor.hpp"
+
+namespace groove {
+
+struct ImplicitIntegrator::Factor {
+  fem::SparseMatrix A;        // M + d C + d^2 K
+  detail::SchurFactor schur;  // over [bulk, face], the face last
+  // For one set of open contact nodes (rebuilt from the Schur complement when the
+  // set changes; the factorization does not depend on it):
+  std::string open_key;
+  Eigen::MatrixXd S;    // Schur complement on the face unknowns x (tangential; open z)
+  Eigen::MatrixXd Gz;   // per contact node: d f_z = Gz x - g_z (zero rows for open nodes)
+  Eigen::MatrixXd Gzt;  // the Gz row of each unknown's node (zero for open z)
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;  // of S - d J at the last Newton iterate
+  bool lu_valid = false;
+  long used = 0;
+};
+
+}  // namespace groove

@@ -1,0 +1,95 @@
+// ImplicitIntegrator's checkpoint state: what save() writes is everything step()
+// carries from one step to the next except the chord Newton's LUs, which the
+// boundaries drop in every run (simulation.hpp), so a resumed run is exact.
+#include <cmath>
+#include <stdexcept>
+
+#include "groove/solver/checkpoint.hpp"
+#include "groove/solver/implicit_integrator.hpp"
+#include "implicit_factor.hpp"
+
+namespace groove {
+
+void ImplicitIntegrator::save(StateArchive& ar) const {
+  ar.put("kind", std::string("implicit"));
+  ar.put("implicit.t", t_);
+  ar.put("implicit.h", h_);
+  ar.put("implicit.h_last", h_last_);
+  ar.put("implicit.h_ref", h_ref_);
+  ar.put("implicit.FT", FT_);
+  ar.put("implicit.visc_power", visc_power_);
+  ar.put("implicit.fric_power", fric_power_);
+  ar.put("implicit.q", q_);
+  ar.put("implicit.v", v_);
+  ar.put("implicit.a", a_);
+  ar.put("implicit.fz", fz_);
+  ar.putMatrix("implicit.ft", ft_);
+  ar.put("implicit.open", std::vector<double>(open_.begin(), open_.end()));
+  ar.put("implicit.ctl.err_prev", ctl_.errorBefore());
+  ar.put("implicit.ctl.rejected_last", (long long)ctl_.rejectedLast());
+  e_.save(ar, "implicit.energy.");
+  ar.put("implicit.stats.accepted", (long long)stats_.accepted);
+  ar.put("implicit.stats.rejected", (long long)stats_.rejected);
+  ar.put("implicit.stats.newton_iterations", (long long)stats_.newton_iterations);
+  ar.put("implicit.stats.factorizations", (long long)stats_.factorizations);
+  ar.put("implicit.stats.lu", (long long)stats_.lu);
+  ar.put("implicit.stats.contact_switches", (long long)stats_.contact_switches);
+  ar.put("implicit.stats.stages", (long long)stats_.stages);
+  // The cached factorizations (which rungs, and their last use): the resumed run
+  // evicts the same ones as the run that went on.
+  std::vector<double> rungs, used;
+  for (const auto& [k, f] : cache_) {
+    rungs.push_back(k);
+    used.push_back(double(f->used));
+  }
+  ar.put("implicit.cache.rungs", rungs);
+  ar.put("implicit.cache.used", used);
+  ar.put("implicit.cache.clock", (long long)use_clock_);
+}
+
+void ImplicitIntegrator::load(const StateArchive& ar) {
+  if (ar.text("kind") != "implicit")
+    throw std::runtime_error("checkpoint: written by the " + ar.text("kind") + " integrator");
+  if (ar.real("implicit.h_ref") != h_ref_)
+    throw std::runtime_error("checkpoint: its first step (dt-initial) differs from this run's");
+  t_ = ar.real("implicit.t");
+  h_ = ar.real("implicit.h");
+  h_last_ = ar.real("implicit.h_last");
+  FT_ = ar.real("implicit.FT");
+  visc_power_ = ar.real("implicit.visc_power");
+  fric_power_ = ar.real("implicit.fric_power");
+  q_ = ar.vector("implicit.q", q_.size());
+  v_ = ar.vector("implicit.v", v_.size());
+  a_ = ar.vector("implicit.a", a_.size());
+  fz_ = ar.vector("implicit.fz", fz_.size());
+  ar.getMatrix("implicit.ft", ft_);
+  const auto& open = ar.array("implicit.open");
+  if (open.size() != open_.size()) throw std::runtime_error("checkpoint: another contact face");
+  for (std::size_t i = 0; i < open.size(); ++i) open_[i] = open[i] != 0;
+  ctl_.restore(ar.real("implicit.ctl.err_prev"), ar.integer("implicit.ctl.rejected_last") != 0);
+  e_.load(ar, "implicit.energy.");
+  stats_.accepted = ar.integer("implicit.stats.accepted");
+  stats_.rejected = ar.integer("implicit.stats.rejected");
+  stats_.newton_iterations = ar.integer("implicit.stats.newton_iterations");
+  stats_.factorizations = ar.integer("implicit.stats.factorizations");
+  stats_.lu = ar.integer("implicit.stats.lu");
+  stats_.contact_switches = ar.integer("implicit.stats.contact_switches");
+  stats_.stages = ar.integer("implicit.stats.stages");
+  classify();
+  cache_.clear();
+  const auto& rungs = ar.array("implicit.cache.rungs");
+  const auto& used = ar.array("implicit.cache.used");
+  for (std::size_t i = 0; i < rungs.size(); ++i) {
+    // The step of that rung exactly as quantize() makes it, so A is the same bits.
+    const double h = h_ref_ * std::exp2(rungs[i] / double(opt_.rungs));
+    factor(trbdf2::d_over_h * h).used = long(used[i]);
+  }
+  use_clock_ = long(ar.integer("implicit.cache.clock"));
+  checkpointBoundary();
+}
+
+void ImplicitIntegrator::checkpointBoundary() {
+  for (auto& [k, f] : cache_) f->lu_valid = false;
+}
+
+}  // namespace groove
