@@ -31,8 +31,17 @@ find_package(NLopt CONFIG REQUIRED HINTS ${NLOPT_CXX_CONFIG_DIR})
 if(NOT TARGET NLopt::nlopt_cxx)
   message(FATAL_ERROR "NLopt found without its C++ library (Debian: libnlopt-cxx-dev)")
 endif()
+set(BLA_VENDOR Generic)  # FindBLAS (run by Ceres' FindSuiteSparse) would take ATLAS
 find_package(Ceres REQUIRED)
+# Debian's Ceres was built against ATLAS and names libf77blas/libatlas in its link
+# interface; linked first, they take every BLAS symbol, CHOLMOD's too (ATLAS's
+# reference triangular solves made our forward/back solves about 2x slower). Keep the
+# generic libblas.so.3 / liblapack.so.3, which Debian's alternatives point at OpenBLAS.
+get_target_property(_ceres_libs Ceres::ceres INTERFACE_LINK_LIBRARIES)
+list(FILTER _ceres_libs EXCLUDE REGEX "lib(f77blas|atlas)\\.so$")
+set_target_properties(Ceres::ceres PROPERTIES INTERFACE_LINK_LIBRARIES "${_ceres_libs}")
 find_package(CHOLMOD REQUIRED)                    # cmake/FindCHOLMOD.cmake
+find_package(LAPACK REQUIRED)                     # the face Newton's dense LU (OpenBLAS)
 find_package(MPI COMPONENTS CXX)                  # sweeps; optional at build time
 
 add_compile_options(-Wall -Wextra -Wpedantic)

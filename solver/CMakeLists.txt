@@ -6,5 +6,5 @@ add_library(groove::solver ALIAS groove_solver)
 target_include_directories(groove_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(groove_solver SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(groove_solver PUBLIC groove::geometry Eigen3::Eigen OpenMP::OpenMP_CXX
-                      PRIVATE ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES} CHOLMOD::CHOLMOD)
+                      PRIVATE ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES} CHOLMOD::CHOLMOD LAPACK::LAPACK)
 target_compile_definitions(groove_solver PRIVATE ${HDF5_DEFINITIONS})

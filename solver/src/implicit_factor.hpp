@@ -7,6 +7,7 @@
 
 #include "groove/solver/implicit_integrator.hpp"
 #include "groove/solver/schur_factor.hpp"
+#include "dense_lapack.hpp"
 
 namespace groove {
 
@@ -19,7 +20,7 @@ struct ImplicitIntegrator::Factor {
   Eigen::MatrixXd S;    // Schur complement on the face unknowns x (tangential; open z)
   Eigen::MatrixXd Gz;   // per contact node: d f_z = Gz x - g_z (zero rows for open nodes)
   Eigen::MatrixXd Gzt;  // the Gz row of each unknown's node (zero for open z)
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu;  // of S - d J at the last Newton iterate
+  detail::DenseLU lu;   // of S - d J at the last Newton iterate
   bool lu_valid = false;
   long used = 0;
 };

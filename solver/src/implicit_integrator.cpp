@@ -202,9 +202,11 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
   Eigen::VectorXd vk = Eigen::VectorXd::Zero(q_.size());
   const double U = drive_.displacement(ts);
   for (int k : known_) vk[k] = ((mask[k] == 1 ? U : 0.0) - qbase[k]) / d;
-  // b = M v_base + d (f_p - K q_base) - A v_known.
-  const Eigen::VectorXd bfull =
-      M_.cwiseProduct(vbase) + d * (block_.pressureForce() - K_ * qbase) - F.A * vk;
+  // b = M v_base + d (f_p - K q_base) - A v_known (A v_known from the known columns only).
+  Eigen::VectorXd bfull = M_.cwiseProduct(vbase) + d * (block_.pressureForce() - K_ * qbase);
+  for (int k : known_)
+    if (vk[k] != 0.0)
+      for (fem::SparseMatrix::InnerIterator it(F.A, k); it; ++it) bfull[it.row()] -= it.value() * vk[k];
   Eigen::VectorXd r(nb + nt), y;
   for (int i = 0; i < nb; ++i) r[i] = bfull[bulk_[i]];
   for (int j = 0; j < nt; ++j) r[nb + j] = bfull[face_[j]];
@@ -229,7 +231,8 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
   };
   Eigen::VectorXd fzu(nn);
   auto normalForces = [&](const Eigen::VectorXd& x) {
-    fzu = fz0 + F.Gz * x / d;
+    detail::gemv(F.Gz, x, fzu);
+    fzu = fz0 + fzu / d;
     for (int i = 0; i < nn; ++i)
       if (open_[i]) fzu[i] = 0;
   };
@@ -242,7 +245,7 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
   };
   auto residual = [&](const Eigen::VectorXd& x, Eigen::VectorXd& H, Linearization& lin) {
     normalForces(x);
-    H.noalias() = F.S * x;
+    detail::gemv(F.S, x, H);
     H -= g;
     lin.J.resize(nn);
     lin.w.setZero(nx);
@@ -335,8 +338,12 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
     for (int a = 0; a < nx; ++a) out.v[face_[xface_[a]]] = vc[a];
     out.q = qbase + d * out.v;
     out.a = (out.v - vbase) / d;
-    const Eigen::VectorXd R = block_.pressureForce() - K_ * out.q - C_ * out.v;
-    out.f_sub = M_.cwiseProduct(out.a) - R;  // on known dofs: the substrate / plate / symmetry force
+    // On the known dofs: the substrate / plate / symmetry force M a - (f_p - K q - C v)
+    // (K, C symmetric: a row is a column); zero elsewhere, where it balances.
+    out.f_sub = Eigen::VectorXd::Zero(q_.size());
+    const Eigen::VectorXd& fp = block_.pressureForce();
+    for (int k : known_)
+      out.f_sub[k] = M_[k] * out.a[k] - fp[k] + K_.col(k).dot(out.q) + C_.col(k).dot(out.v);
     normalForces(vc);
     out.fz = fzu.cwiseMax(0.0);
     return out.v.allFinite();

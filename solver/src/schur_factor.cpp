@@ -1,28 +1,14 @@
 #include "groove/solver/schur_factor.hpp"
 
 #include <cholmod.h>
-#include <dlfcn.h>
 
 #include <stdexcept>
 #include <vector>
 
+#include "dense_lapack.hpp"
+
 namespace groove::detail {
 
-namespace {
-// OpenBLAS splits its dense kernels by its thread count, which changes the
-// rounding inside CHOLMOD's supernodes: results then depended on the machine's
-// core count (mu_M moved by 1e-4 between 1 and 2 BLAS threads at H/4). One BLAS
-// thread makes every run reproducible for any OMP_NUM_THREADS; the solver's own
-// OpenMP loops write each output from one thread in a fixed order.
-void singleThreadedBlas() {
-  static const bool once = [] {
-    using SetThreads = void (*)(int);
-    if (auto f = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) f(1);
-    return true;
-  }();
-  (void)once;
-}
-}  // namespace
 
 struct SchurFactor::Impl {
   cholmod_common c;
