@@ -90,10 +90,10 @@ bool SchurFactor::compute(const Eigen::SparseMatrix<double>& A, int nb) {
   m.perm.assign(P, P + n_);
   cholmod_factorize(&cs, m.L, &m.c);
   if (m.c.status != CHOLMOD_OK || m.L->minor != m.L->n) return false;
+  if (!m.L->is_super) throw std::logic_error("SchurFactor: CHOLMOD gave a simplicial factor");
 
   // L_tt from the supernodes whose columns reach into the trailing block.
-  Eigen::MatrixXd& Ltt = Ltt_;
-  Ltt.setZero(nt, nt);
+  Eigen::MatrixXd Ltt = Eigen::MatrixXd::Zero(nt, nt);
   const int* super = static_cast<const int*>(m.L->super);
   const int* pi = static_cast<const int*>(m.L->pi);
   const int* px = static_cast<const int*>(m.L->px);
@@ -117,37 +117,84 @@ bool SchurFactor::compute(const Eigen::SparseMatrix<double>& A, int nb) {
 }
 
 namespace {
-// x = L^-1 b (sys = CHOLMOD_L) or L^-T b (CHOLMOD_Lt), in the factor's order.
-Eigen::VectorXd triangular(int sys, cholmod_factor* L, cholmod_common* c, Eigen::VectorXd b) {
-  cholmod_dense B{};
-  B.nrow = B.nzmax = B.d = std::size_t(b.size());
-  B.ncol = 1;
-  B.x = b.data();
-  B.xtype = CHOLMOD_REAL;
-  B.dtype = CHOLMOD_DOUBLE;
-  cholmod_dense* X = cholmod_solve(sys, L, &B, c);
-  if (!X) throw std::runtime_error("CHOLMOD solve failed");
-  Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(X->x), b.size());
-  cholmod_free_dense(&X, c);
-  return x;
+extern "C" {
+void dtrsv_(const char* uplo, const char* trans, const char* diag, const int* n, const double* a,
+            const int* lda, double* x, const int* incx, std::size_t, std::size_t, std::size_t);
+void dgemv_(const char* trans, const int* m, const int* n, const double* alpha, const double* a,
+            const int* lda, const double* x, const int* incx, const double* beta, double* y,
+            const int* incy, std::size_t);
 }
 }  // namespace
 
+// The triangular solves over the leading columns only, supernode by supernode (in
+// the factor's order). Forward: x_b <- L_bb^-1 x_b, and the trailing entries pick
+// up -L_tb x_b, which is g_t = r_t - L_tb L_bb^-1 r_b = L_tt y_t: the dense L_tt
+// is never touched (with CHOLMOD's full solves it was solved with and multiplied
+// back, 4 n_t^2 flops per stage, the largest dense block of the factor).
+void SchurFactor::forwardLeading(Eigen::VectorXd& x) const {
+  const cholmod_factor* L = impl_->L;
+  const int* super = static_cast<const int*>(L->super);
+  const int* pi = static_cast<const int*>(L->pi);
+  const int* px = static_cast<const int*>(L->px);
+  const int* Ls = static_cast<const int*>(L->s);
+  const double* Lx = static_cast<const double*>(L->x);
+  const int one = 1;
+  const double p1 = 1.0, z0 = 0.0;
+  Eigen::VectorXd t;
+  for (std::size_t s = 0; s < L->nsuper && super[s] < nb_; ++s) {
+    const int k1 = super[s], nc = std::min(super[s + 1], nb_) - k1, nsrow = pi[s + 1] - pi[s];
+    const double* Ld = Lx + px[s];
+    dtrsv_("L", "N", "N", &nc, Ld, &nsrow, x.data() + k1, &one, 1, 1, 1);
+    const int m = nsrow - nc;
+    if (m == 0) continue;
+    t.resize(m);
+    dgemv_("N", &m, &nc, &p1, Ld + nc, &nsrow, x.data() + k1, &one, &z0, t.data(), &one, 1);
+    const int* rows = Ls + pi[s] + nc;
+    for (int i = 0; i < m; ++i) x[rows[i]] -= t[i];
+  }
+}
+
+// Back: with the trailing entries set to x_t, x_b <- L_bb^-T (x_b - L_tb^T x_t ...).
+void SchurFactor::backLeading(Eigen::VectorXd& x) const {
+  const cholmod_factor* L = impl_->L;
+  const int* super = static_cast<const int*>(L->super);
+  const int* pi = static_cast<const int*>(L->pi);
+  const int* px = static_cast<const int*>(L->px);
+  const int* Ls = static_cast<const int*>(L->s);
+  const double* Lx = static_cast<const double*>(L->x);
+  const int one = 1;
+  const double m1 = -1.0, p1 = 1.0;
+  Eigen::VectorXd t;
+  for (std::size_t s = L->nsuper; s-- > 0;) {
+    if (super[s] >= nb_) continue;
+    const int k1 = super[s], nc = std::min(super[s + 1], nb_) - k1, nsrow = pi[s + 1] - pi[s];
+    const double* Ld = Lx + px[s];
+    const int m = nsrow - nc;
+    if (m > 0) {
+      t.resize(m);
+      const int* rows = Ls + pi[s] + nc;
+      for (int i = 0; i < m; ++i) t[i] = x[rows[i]];
+      dgemv_("T", &m, &nc, &m1, Ld + nc, &nsrow, t.data(), &one, &p1, x.data() + k1, &one, 1);
+    }
+    dtrsv_("L", "T", "N", &nc, Ld, &nsrow, x.data() + k1, &one, 1, 1, 1);
+  }
+}
+
 Eigen::VectorXd SchurFactor::condense(const Eigen::VectorXd& r, Eigen::VectorXd& y) const {
-  Impl& m = *impl_;
-  Eigen::VectorXd p(n_);
-  for (int k = 0; k < n_; ++k) p[k] = r[m.perm[k]];
-  y = triangular(CHOLMOD_L, m.L, &m.c, std::move(p));
-  return Ltt_.triangularView<Eigen::Lower>() * y.tail(n_ - nb_);
+  const Impl& m = *impl_;
+  y.resize(n_);
+  for (int k = 0; k < n_; ++k) y[k] = r[m.perm[k]];
+  forwardLeading(y);
+  return y.tail(n_ - nb_);
 }
 
 Eigen::VectorXd SchurFactor::expand(const Eigen::VectorXd& y, const Eigen::VectorXd& xt) const {
-  Impl& m = *impl_;
+  const Impl& m = *impl_;
   Eigen::VectorXd z = y;
-  z.tail(n_ - nb_) = Ltt_.transpose().triangularView<Eigen::Upper>() * xt;
-  const Eigen::VectorXd x = triangular(CHOLMOD_Lt, m.L, &m.c, std::move(z));
+  z.tail(n_ - nb_) = xt;
+  backLeading(z);
   Eigen::VectorXd out(nb_);
-  for (int k = 0; k < nb_; ++k) out[m.perm[k]] = x[k];
+  for (int k = 0; k < nb_; ++k) out[m.perm[k]] = z[k];
   return out;
 }
 

@@ -4,12 +4,12 @@
 // (the contact face) are ordered last, which gives at once
 //   * the Schur complement S = A_tt - A_tb A_bb^-1 A_bt = L_tt L_tt^T, read off
 //     the trailing block of the factor (no solves with many right-hand sides), and
-//   * the condensed right-hand side g_t = r_t - A_tb A_bb^-1 r_b = L_tt y_t from
-//     the forward solve L y = r alone, and
+//   * the condensed right-hand side g_t = r_t - A_tb A_bb^-1 r_b = r_t - L_tb y_b
+//     from the forward solve over the leading columns, L_bb y_b = r_b, and
 //   * the leading unknowns for given trailing ones, x_b = A_bb^-1 (r_b - A_bt x_t),
-//     from the back solve L^T [x_b; .] = [y_b; L_tt^T x_t].
+//     from the back solve L_bb^T x_b = y_b - L_tb^T x_t.
 // A stage of the implicit integrator (condense, a small dense Newton, expand)
-// then costs one forward and one back solve.
+// then costs one forward and one back solve, neither of which touches L_tt.
 // The leading block is ordered by AMD or METIS (whichever CHOLMOD finds sparser);
 // CHOLMOD (supernodal, BLAS) factorizes.
 #include <Eigen/Core>
@@ -40,9 +40,11 @@ class SchurFactor {
 
  private:
   struct Impl;
+  void forwardLeading(Eigen::VectorXd& x) const;  // in the factor's order
+  void backLeading(Eigen::VectorXd& x) const;
   Impl* impl_;
   int nb_ = 0, n_ = 0;
-  Eigen::MatrixXd S_, Ltt_;
+  Eigen::MatrixXd S_;
 };
 
 }  // namespace groove::detail
