@@ -358,8 +358,12 @@ class SimulateCommand : public Command {
                        {"newton_iterations", is.newton_iterations},
                        {"factorizations", is.factorizations}, {"lu", is.lu},
                        {"contact_switches", is.contact_switches},
-                       {"stages", is.stages},
-                       {"seconds", {{"factor", is.t_factor}, {"lu", is.t_lu}, {"newton", is.t_newton}}}};
+                       {"stages", is.stages}, {"solves", is.solves},
+                       {"seconds", {{"factor", is.t_factor}, {"lu", is.t_lu}, {"newton", is.t_newton},
+                                    {"solve", is.t_solve}, {"step", is.t_step}}}};
+      // What an accepted step costs (rejected tries included), in solves with a cached factor.
+      if (is.solves > 0 && is.accepted > 0 && is.t_solve > 0)
+        j["implicit"]["step_cost_solves"] = (is.t_step / is.accepted) / (is.t_solve / is.solves);
     }
     j["nodes"] = block.mesh().numNodes();
     j["tetrahedra"] = block.mesh().numTets();

@@ -210,7 +210,10 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
   Eigen::VectorXd r(nb + nt), y;
   for (int i = 0; i < nb; ++i) r[i] = bfull[bulk_[i]];
   for (int j = 0; j < nt; ++j) r[nb + j] = bfull[face_[j]];
+  double ts0 = now();
   const Eigen::VectorXd gt = F.schur.condense(r, y);  // y: the forward solve, for expand()
+  stats_.t_solve += now() - ts0;
+  ++stats_.solves;
   Eigen::VectorXd g(nx);
   for (int a = 0; a < nx; ++a) g[a] = gt[xface_[a]];
   // Normal forces of the closed nodes, affine in x: f_z = fz0 + Gz x / d.
@@ -332,7 +335,9 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
     }
     Eigen::VectorXd wt = Eigen::VectorXd::Zero(nt);
     for (int a = 0; a < nx; ++a) wt[xface_[a]] = vc[a];
+    ts0 = now();
     const Eigen::VectorXd vb = F.schur.expand(y, wt);
+    stats_.t_solve += now() - ts0;
     out.v = vk;
     for (int i = 0; i < nb; ++i) out.v[bulk_[i]] = vb[i];
     for (int a = 0; a < nx; ++a) out.v[face_[xface_[a]]] = vc[a];
@@ -367,13 +372,18 @@ double ImplicitIntegrator::errorNorm(double h, double d, const Stage& s0, const 
   Eigen::VectorXd r(nb + nt), y;
   for (int i = 0; i < nb; ++i) r[i] = rhs[bulk_[i]];
   for (int j = 0; j < nt; ++j) r[nb + j] = rhs[face_[j]];
+  double ts0 = now();
   const Eigen::VectorXd gt = F.schur.condense(r, y);
+  stats_.t_solve += now() - ts0;
+  ++stats_.solves;
   Eigen::VectorXd gx(nx);
   for (int a = 0; a < nx; ++a) gx[a] = gt[xface_[a]];
   const Eigen::VectorXd ex = F.lu.solve(gx);
   Eigen::VectorXd et = Eigen::VectorXd::Zero(nt);
   for (int a = 0; a < nx; ++a) et[xface_[a]] = ex[a];
+  ts0 = now();
   const Eigen::VectorXd eb = F.schur.expand(y, et);
+  stats_.t_solve += now() - ts0;
   const auto& ld = block_.loading();
   const auto& mat = block_.bulk().material();
   const double atol_v = opt_.tol * ld.V, atol_q = opt_.tol * ld.V * mat.etaT() / mat.E1();
@@ -393,6 +403,12 @@ double ImplicitIntegrator::errorNorm(double h, double d, const Stage& s0, const 
 }
 
 void ImplicitIntegrator::step() {
+  const double t_enter = now();
+  struct Timer {  // t_step on every way out
+    double t0;
+    double& acc;
+    ~Timer() { acc += now() - t0; }
+  } timer{t_enter, stats_.t_step};
   const auto& c = block_.contact();
   while (true) {
     const double h = h_, d = trbdf2::d_over_h * h;

@@ -33,8 +33,10 @@ def main():
         j = json.load(open(path))
         if j.get("mu_M") is None:
             continue
+        imp = j.get("implicit", {})
         runs.append(dict(kind=kind, dx=float(dx), mu=j["mu_M"], Sc=j["S_c"], wall=j["wall_s"],
-                         steps=j["steps"], cycles=j["cycles"], periodic=j["periodic"]))
+                         steps=j["steps"], cycles=j["cycles"], periodic=j["periodic"],
+                         nodes=j["nodes"], cost=imp.get("step_cost_solves")))
     uni = sorted((r for r in runs if r["kind"] == "implicit"), key=lambda r: r["dx"])
     ref, how = a.reference, "given"
     if ref is None and len(uni) >= 3:
@@ -48,11 +50,14 @@ def main():
     if ref is None and uni:
         ref, how = uni[0]["mu"], f"finest uniform implicit mesh dx = {uni[0]['dx']:.4g} (no monotone convergence)"
     print(f"reference mu_M = {ref:.6f} ({how})\n")
-    print("| integrator | H/dx | wall s | steps | cycles | periodic | mu_M | error vs reference | S_c |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("| integrator | H/dx | nodes | wall s | steps | cycles | steps per cycle | step cost in solves | "
+          "periodic | mu_M | error vs reference | S_c |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in sorted(runs, key=lambda r: (r["kind"], -r["dx"])):
         r["err"] = abs(r["mu"] / ref - 1)
-        print(f"| {r['kind']} | {1 / r['dx']:.0f} | {r['wall']:.1f} | {r['steps']} | {r['cycles']} | "
+        cost = f"{r['cost']:.1f}" if r["cost"] else "-"
+        print(f"| {r['kind']} | {1 / r['dx']:.0f} | {r['nodes']} | {r['wall']:.1f} | {r['steps']} | "
+              f"{r['cycles']} | {r['steps'] / max(r['cycles'], 1):.0f} | {cost} | "
               f"{'yes' if r['periodic'] else 'no'} | {r['mu']:.5f} | {100 * r['err']:.2f}% | {r['Sc']:.3f} |")
     ratios = []
     for r in runs:
@@ -66,6 +71,23 @@ def main():
         print("|---|---|---|")
         for dx, q, d in sorted(ratios, key=lambda x: -x[0]):
             print(f"| {1 / dx:.0f} | {q:.1f}x | {100 * d:+.3f}% |")
+        # Projection to the paper's H/48: a power law wall = C (H/dx)^p fitted (least
+        # squares in log-log) to each integrator's uniform meshes.
+        def fit(kind):
+            pts = [(math.log(1 / r["dx"]), math.log(r["wall"])) for r in runs if r["kind"] == kind]
+            if len(pts) < 2:
+                return None
+            mx = sum(x for x, _ in pts) / len(pts)
+            my = sum(y for _, y in pts) / len(pts)
+            p = sum((x - mx) * (y - my) for x, y in pts) / sum((x - mx) ** 2 for x, _ in pts)
+            return p, math.exp(my - p * mx)
+        fe, fi = fit("explicit"), fit("implicit")
+        if fe and fi:
+            we, wi = fe[1] * 48 ** fe[0], fi[1] * 48 ** fi[0]
+            print(f"| 48 (projected) | {we / wi:.0f}x | - |")
+            print(f"\nProjection: explicit wall ~ (H/dx)^{fe[0]:.2f}, implicit ~ (H/dx)^{fi[0]:.2f} "
+                  f"(fits to the measured meshes) -> at H/48 explicit {we / 3600:.0f} h, implicit "
+                  f"{wi / 3600:.1f} h per run on one core.")
     fig, ax = plt.subplots(figsize=(7, 5))
     for kind, m in (("explicit", "s"), ("implicit", "o"), ("graded", "^")):
         pts = sorted((r for r in runs if r["kind"] == kind), key=lambda r: r["wall"])

@@ -54,7 +54,10 @@ struct ImplicitOptions {
 struct ImplicitStats {
   long accepted = 0, rejected = 0, newton_iterations = 0, factorizations = 0, lu = 0;
   long contact_switches = 0, stages = 0;
+  long solves = 0;  ///< forward + back solve pairs with a cached factor (stages, error estimates)
   double t_factor = 0, t_lu = 0, t_newton = 0, t_rest = 0;  ///< wall seconds by phase
+  double t_solve = 0;  ///< wall seconds in the solves
+  double t_step = 0;   ///< wall seconds in step(), rejected tries included
 };
 
 class ImplicitIntegrator : public Integrator {
