@@ -9,7 +9,6 @@
 
 namespace groove::detail {
 
-
 struct SchurFactor::Impl {
   cholmod_common c;
   cholmod_factor* L = nullptr;

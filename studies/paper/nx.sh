@@ -7,6 +7,8 @@
 # NX_LIST (default 1..NX_MAX) and PEXTS (default 0.003,0.006) pick a subset, e.g.
 # n_x = 1 and 4 at H/16 and one pressure:
 #   NX_LIST=1,4 NX_DX=0.0625 PEXTS=0.003 OUT=out/studies_h16 studies/paper/nx.sh
+# NX_GRADING=1.2 grades the mesh away from the face (cells up to H/4): the pillars
+# keep their two cells at a fraction of the cost.
 #   studies/paper/nx.sh
 source "$(dirname "$0")/common.sh"
 NX_MAX="${NX_MAX:-2}"
@@ -16,5 +18,6 @@ NX_DX="${NX_DX:-$(awk -v n="$NX_MAX" 'BEGIN{print 0.5 / (2 * n)}')}"
 PEXTS="${PEXTS:-0.003,0.006}"
 if [ "$QUICK" = 1 ]; then NX_LIST=1,2; NX_DX=0.125; PEXTS=0.003; CYCLES=2; fi
 { printf '[sweep]\nmode = "list"\n[base]\nphi = 0.5\ndepth = 0.5\ndx = %s\ncycles = %s\nu-max = 0.08\n' "$NX_DX" "$CYCLES"
+  if [ -n "${NX_GRADING:-}" ]; then printf 'grading = %s\ndx-max = 0.25\n' "$NX_GRADING"; fi
   "$PY" "$HERE/paperlib.py" cases pext="$PEXTS" nx="$NX_LIST"; } | sweep nx
 if [ "${PLOT:-1}" = 1 ]; then "$PY" "$HERE/plot_nx.py" "$OUT"; fi
