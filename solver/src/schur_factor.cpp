@@ -125,57 +125,66 @@ void dgemv_(const char* trans, const int* m, const int* n, const double* alpha, 
 }
 }  // namespace
 
+namespace {
+// One supernode's columns in the leading block: k1 .. k1 + nc (nc < the supernode's
+// width where it straddles the boundary), its nsrow x width values Ld (column-major),
+// and the rows below those columns.
+struct LeadingPanel {
+  int k1, nc, nsrow, m;
+  const double* Ld;
+  const int* rows;
+};
+struct Supernodes {
+  const int *super, *pi, *px, *s;
+  const double* x;
+  std::size_t n;
+  explicit Supernodes(const cholmod_factor* L)
+      : super(static_cast<const int*>(L->super)), pi(static_cast<const int*>(L->pi)),
+        px(static_cast<const int*>(L->px)), s(static_cast<const int*>(L->s)),
+        x(static_cast<const double*>(L->x)), n(L->nsuper) {}
+  bool leading(std::size_t k, int nb) const { return super[k] < nb; }
+  LeadingPanel panel(std::size_t k, int nb) const {
+    const int k1 = super[k], nc = std::min(super[k + 1], nb) - k1, nsrow = pi[k + 1] - pi[k];
+    return {k1, nc, nsrow, nsrow - nc, x + px[k], s + pi[k] + nc};
+  }
+};
+}  // namespace
+
 // The triangular solves over the leading columns only, supernode by supernode (in
 // the factor's order). Forward: x_b <- L_bb^-1 x_b, and the trailing entries pick
 // up -L_tb x_b, which is g_t = r_t - L_tb L_bb^-1 r_b = L_tt y_t: the dense L_tt
 // is never touched (with CHOLMOD's full solves it was solved with and multiplied
 // back, 4 n_t^2 flops per stage, the largest dense block of the factor).
 void SchurFactor::forwardLeading(Eigen::VectorXd& x) const {
-  const cholmod_factor* L = impl_->L;
-  const int* super = static_cast<const int*>(L->super);
-  const int* pi = static_cast<const int*>(L->pi);
-  const int* px = static_cast<const int*>(L->px);
-  const int* Ls = static_cast<const int*>(L->s);
-  const double* Lx = static_cast<const double*>(L->x);
+  const Supernodes sn(impl_->L);
   const int one = 1;
   const double p1 = 1.0, z0 = 0.0;
   Eigen::VectorXd t;
-  for (std::size_t s = 0; s < L->nsuper && super[s] < nb_; ++s) {
-    const int k1 = super[s], nc = std::min(super[s + 1], nb_) - k1, nsrow = pi[s + 1] - pi[s];
-    const double* Ld = Lx + px[s];
-    dtrsv_("L", "N", "N", &nc, Ld, &nsrow, x.data() + k1, &one, 1, 1, 1);
-    const int m = nsrow - nc;
-    if (m == 0) continue;
-    t.resize(m);
-    dgemv_("N", &m, &nc, &p1, Ld + nc, &nsrow, x.data() + k1, &one, &z0, t.data(), &one, 1);
-    const int* rows = Ls + pi[s] + nc;
-    for (int i = 0; i < m; ++i) x[rows[i]] -= t[i];
+  for (std::size_t k = 0; k < sn.n && sn.leading(k, nb_); ++k) {
+    const LeadingPanel P = sn.panel(k, nb_);
+    dtrsv_("L", "N", "N", &P.nc, P.Ld, &P.nsrow, x.data() + P.k1, &one, 1, 1, 1);
+    if (P.m == 0) continue;
+    t.resize(P.m);
+    dgemv_("N", &P.m, &P.nc, &p1, P.Ld + P.nc, &P.nsrow, x.data() + P.k1, &one, &z0, t.data(), &one, 1);
+    for (int i = 0; i < P.m; ++i) x[P.rows[i]] -= t[i];
   }
 }
 
 // Back: with the trailing entries set to x_t, x_b <- L_bb^-T (x_b - L_tb^T x_t ...).
 void SchurFactor::backLeading(Eigen::VectorXd& x) const {
-  const cholmod_factor* L = impl_->L;
-  const int* super = static_cast<const int*>(L->super);
-  const int* pi = static_cast<const int*>(L->pi);
-  const int* px = static_cast<const int*>(L->px);
-  const int* Ls = static_cast<const int*>(L->s);
-  const double* Lx = static_cast<const double*>(L->x);
+  const Supernodes sn(impl_->L);
   const int one = 1;
   const double m1 = -1.0, p1 = 1.0;
   Eigen::VectorXd t;
-  for (std::size_t s = L->nsuper; s-- > 0;) {
-    if (super[s] >= nb_) continue;
-    const int k1 = super[s], nc = std::min(super[s + 1], nb_) - k1, nsrow = pi[s + 1] - pi[s];
-    const double* Ld = Lx + px[s];
-    const int m = nsrow - nc;
-    if (m > 0) {
-      t.resize(m);
-      const int* rows = Ls + pi[s] + nc;
-      for (int i = 0; i < m; ++i) t[i] = x[rows[i]];
-      dgemv_("T", &m, &nc, &m1, Ld + nc, &nsrow, t.data(), &one, &p1, x.data() + k1, &one, 1);
+  for (std::size_t k = sn.n; k-- > 0;) {
+    if (!sn.leading(k, nb_)) continue;
+    const LeadingPanel P = sn.panel(k, nb_);
+    if (P.m > 0) {
+      t.resize(P.m);
+      for (int i = 0; i < P.m; ++i) t[i] = x[P.rows[i]];
+      dgemv_("T", &P.m, &P.nc, &m1, P.Ld + P.nc, &P.nsrow, t.data(), &one, &p1, x.data() + P.k1, &one, 1);
     }
-    dtrsv_("L", "T", "N", &nc, Ld, &nsrow, x.data() + k1, &one, 1, 1, 1);
+    dtrsv_("L", "T", "N", &P.nc, P.Ld, &P.nsrow, x.data() + P.k1, &one, 1, 1, 1);
   }
 }
 
