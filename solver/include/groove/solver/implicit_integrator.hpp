@@ -55,7 +55,7 @@ struct ImplicitStats {
   long accepted = 0, rejected = 0, newton_iterations = 0, factorizations = 0, lu = 0;
   long contact_switches = 0, stages = 0;
   long solves = 0;  ///< forward + back solve pairs with a cached factor (stages, error estimates)
-  double t_factor = 0, t_lu = 0, t_newton = 0, t_rest = 0;  ///< wall seconds by phase
+  double t_factor = 0, t_lu = 0, t_newton = 0;  ///< wall seconds by phase (t_newton includes t_lu)
   double t_solve = 0;  ///< wall seconds in the solves
   double t_step = 0;   ///< wall seconds in step(), rejected tries included
 };
