@@ -343,16 +343,20 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
     for (int a = 0; a < nx; ++a) out.v[face_[xface_[a]]] = vc[a];
     out.q = qbase + d * out.v;
     out.a = (out.v - vbase) / d;
-    // On the known dofs: the substrate / plate / symmetry force M a - (f_p - K q - C v)
-    // (K, C symmetric: a row is a column); zero elsewhere, where it balances.
-    out.f_sub = Eigen::VectorXd::Zero(q_.size());
-    const Eigen::VectorXd& fp = block_.pressureForce();
-    for (int k : known_)
-      out.f_sub[k] = M_[k] * out.a[k] - fp[k] + K_.col(k).dot(out.q) + C_.col(k).dot(out.v);
     normalForces(vc);
     out.fz = fzu.cwiseMax(0.0);
     return out.v.allFinite();
   }
+}
+
+void ImplicitIntegrator::reactions(Stage& s) const {
+  // On the known dofs: the substrate / plate / symmetry force M a - (f_p - K q - C v)
+  // (K, C symmetric: a row is a column); zero elsewhere, where it balances. Only the
+  // accepted step's end needs it.
+  s.f_sub = Eigen::VectorXd::Zero(q_.size());
+  const Eigen::VectorXd& fp = block_.pressureForce();
+  for (int k : known_)
+    s.f_sub[k] = M_[k] * s.a[k] - fp[k] + K_.col(k).dot(s.q) + C_.col(k).dot(s.v);
 }
 
 double ImplicitIntegrator::errorNorm(double h, double d, const Stage& s0, const Stage& sg,
@@ -443,6 +447,7 @@ void ImplicitIntegrator::step() {
       continue;
     }
     // Accept: energies by the trapezoid rule over the step, then the new state.
+    reactions(s1);
     const double r = block_.reportFactor();
     auto frictionPower = [&](const Eigen::VectorXd& v, const Eigen::VectorXd& fz) {
       double p = 0;

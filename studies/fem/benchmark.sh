@@ -35,6 +35,7 @@ implicit_lane() {
   done
 }
 explicit_lane & lane=$!
+trap 'kill "$lane" 2> /dev/null || true' EXIT  # a failed implicit run stops both lanes
 implicit_lane
 wait "$lane"
 /usr/bin/python3 studies/fem/pareto.py "$out" --out "$out/pareto.png" > "$out/table.md"

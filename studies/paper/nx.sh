@@ -3,7 +3,7 @@
 # at P_ext = 0.003 and 0.006. Every n_x runs on the same mesh, fine enough for
 # two cells across the narrowest pillar, (1 - phi) / (2 n_x): H/8 for n_x <= 2,
 # the default; NX_MAX=3 runs n_x = 1..3 at H/12, and n_x = 4..6 need H/16..H/24
-# (the paper's range; hours per run on 2 cores).
+# (the paper's range; hours per run on uniform meshes, minutes on graded ones).
 # NX_LIST (default 1..NX_MAX) and PEXTS (default 0.003,0.006) pick a subset, e.g.
 # n_x = 1 and 4 at H/16 and one pressure:
 #   NX_LIST=1,4 NX_DX=0.0625 PEXTS=0.003 OUT=out/studies_h16 studies/paper/nx.sh

@@ -96,6 +96,7 @@ class ImplicitIntegrator : public Integrator {
   Factor& factor(double d);
   bool solveStage(double d, const Eigen::VectorXd& qbase, const Eigen::VectorXd& vbase, double ts,
                   Stage& out);
+  void reactions(Stage& s) const;  // s.f_sub from s.q, s.v, s.a
   double errorNorm(double h, double d, const Stage& s0, const Stage& sg, const Stage& s1);
   double quantize(double h) const;
   void setupFace();  // bulk and face dofs (fixed for the run)
