@@ -27,18 +27,27 @@ StickSlipAnalysis::StickSlipAnalysis(StickSlipOptions opt) : opt_(opt) {
 
 bool StickSlipAnalysis::add(const Sample& s) {
   const bool full = s.S_tilde >= 1.0 - opt_.full_slip_tol;
-  // The peak before the bulk slip (up to its onset sample): during the slip,
-  // contact nodes landing on the substrate give the plate short impulses whose
-  // F_T/F_N grows as the step shrinks (3.66 at tol = 1e-5, dt = 1.5e-8).
-  if (!in_slip_ && (!have_sample_ || s.FT_FN > current_.mu_peak)) {
-    current_.mu_peak = s.FT_FN;
-    current_.U_peak = s.U;
+  // The peak before the bulk slip (up to its onset sample), over the quasi-static
+  // samples (v_max <= v_rapid). Contact nodes landing on the substrate give the
+  // plate short impulses whose F_T/F_N grows as the step shrinks: inside a bulk
+  // slip (3.66 at tol = 1e-5, dt = 1.5e-8) and in rapid precursors that arrest
+  // (0.39 > mu_S, measured: n_x = 4, P_ext = 0.006, where the quasi-static peaks
+  // are 0.220-0.222). On the smooth loading curve the filter moves the peak by
+  // < 5e-5 (relative; every flat-block benchmark run). A cycle without a slow
+  // sample falls back to the maximum over all of its samples.
+  if (!in_slip_) {
+    if (!have_sample_ || s.FT_FN > peak_any_) peak_any_ = s.FT_FN, U_peak_any_ = s.U;
+    if (s.v_max <= opt_.v_rapid && s.FT_FN > current_.mu_peak) {
+      current_.mu_peak = s.FT_FN;
+      current_.U_peak = s.U;
+    }
   }
   have_sample_ = true;
 
   if (!in_slip_) {
     if (full) {  // onset of a bulk slip
       in_slip_ = true;
+      if (current_.mu_peak == -INFINITY) current_.mu_peak = peak_any_, current_.U_peak = U_peak_any_;
       current_.t_onset = s.t;
       current_.U = s.U;
       current_.S_onset = last_slow_S_;
@@ -62,8 +71,10 @@ bool StickSlipAnalysis::add(const Sample& s) {
     events_.push_back(current_);
     in_slip_ = false;
     current_ = BulkSlip{};
-    current_.mu_peak = s.FT_FN;
+    current_.mu_peak = s.v_max <= opt_.v_rapid ? s.FT_FN : -INFINITY;
     current_.U_peak = s.U;
+    peak_any_ = s.FT_FN;
+    U_peak_any_ = s.U;
     run_max_S_ = s.S_tilde;
     max_peak_ = 0;
     last_slow_S_ = s.S_tilde;
@@ -152,6 +163,7 @@ void StickSlipAnalysis::save(StateArchive& a) const {
   a.put("analysis.run_max_S", run_max_S_);
   a.put("analysis.max_peak", max_peak_);
   a.put("analysis.last_slow_S", last_slow_S_);
+  a.put("analysis.peak_any", std::vector<double>{peak_any_, U_peak_any_});
 }
 
 void StickSlipAnalysis::load(const StateArchive& a) {
@@ -167,6 +179,11 @@ void StickSlipAnalysis::load(const StateArchive& a) {
   run_max_S_ = a.real("analysis.run_max_S");
   max_peak_ = a.real("analysis.max_peak");
   last_slow_S_ = a.real("analysis.last_slow_S");
+  if (!a.has("analysis.peak_any"))
+    throw std::runtime_error("checkpoint: the stick-slip analysis has another layout (no peak_any)");
+  const auto& pa = a.array("analysis.peak_any");
+  peak_any_ = pa.at(0);
+  U_peak_any_ = pa.at(1);
 }
 
 }  // namespace groove

@@ -15,17 +15,21 @@ StickSlipOptions opts() {
   return o;
 }
 // One cycle: quasi-static growth to S_slow, BRPs peaking at `brp` (each falls
-// back by 0.2), a runaway to 1 with the F_T/F_N peak `mu`, then re-stick.
+// back by 0.2, with a landing impulse of F_T/F_N `impulse` while rapid), the
+// quasi-static F_T/F_N peak `mu`, a runaway to 1, then re-stick.
 void cycle(StickSlipAnalysis& a, double& t, double mu, double S_slow,
-           const std::vector<double>& brp) {
+           const std::vector<double>& brp, double impulse = 0) {
   auto add = [&](double F, double S, double v) { a.add({t, t, F, S, v}), t += 1; };
   for (int i = 0; i <= 10; ++i) add(0.1 + 0.01 * i, S_slow * i / 10, 0.5);
+  double S = S_slow;
   for (double p : brp) {
     add(mu - 0.01, p, 5.0);
+    add(impulse, p, 5.0);
     add(mu - 0.02, p - 0.2, 5.0);
-    add(mu - 0.015, p - 0.1, 0.5);  // slow again
+    add(mu - 0.015, S = p - 0.1, 0.5);  // slow again
   }
-  add(mu, 0.9, 5.0);
+  add(mu, S, 0.5);
+  add(mu - 0.01, 0.9, 5.0);
   add(mu - 0.05, 1.0, 5.0);
   add(0.12, 1.0, 5.0);
   add(0.1, 0.0, 0.1);  // re-stuck: closes the cycle
@@ -48,6 +52,22 @@ TEST(StickSlipAnalysis, FindsEventsPeaksAndSc) {
   EXPECT_DOUBLE_EQ(a.events()[1].S_brp_max, 0.62);
   EXPECT_DOUBLE_EQ(a.events()[1].S_c, 0.62);  // the largest BRP extent
   EXPECT_FALSE(a.periodic());
+}
+
+TEST(StickSlipAnalysis, PeakIgnoresImpulsesOfRapidPrecursors) {
+  StickSlipAnalysis a(opts());
+  double t = 0;
+  cycle(a, t, 0.30, 0.4, {0.6, 0.7}, 0.45);  // impulses above the peak, while rapid
+  ASSERT_EQ(a.cycles(), 1);
+  EXPECT_DOUBLE_EQ(a.events()[0].mu_peak, 0.30);
+  EXPECT_EQ(a.events()[0].brp_count, 2);
+  // A cycle with no slow sample before its onset falls back to its largest value.
+  StickSlipAnalysis b(opts());
+  for (double F : {0.2, 0.33, 0.25}) b.add({t, t, F, 0.6, 5.0}), t += 1;
+  b.add({t, t, 0.2, 1.0, 5.0}), t += 1;
+  b.add({t, t, 0.1, 0.0, 5.0}), t += 1;
+  ASSERT_EQ(b.cycles(), 1);
+  EXPECT_DOUBLE_EQ(b.events()[0].mu_peak, 0.33);
 }
 
 TEST(StickSlipAnalysis, PeriodicRegimeAndItsMeans) {

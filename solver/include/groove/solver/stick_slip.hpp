@@ -9,7 +9,9 @@
 //   S~ falls back below `rearm_level` (the surface has re-stuck).
 // * A cycle is the window from the end of the previous bulk slip (or the start
 //   of the run) to the end of this one; mu_peak is the maximum of F_T/F_N in it
-//   up to the onset of the bulk slip (not the impulses of the slip itself).
+//   up to the onset of the bulk slip over the quasi-static samples (v_max <=
+//   v_rapid): not the impulses of landing contact nodes in the slip itself or in
+//   rapid precursors.
 // * A bounded rapid precursor (BRP) peak is a local maximum of S~ below 1 after
 //   which S~ drops by at least `peak_drop`. S_onset is S~ at the last sample
 //   before the bulk slip at which the precursor was still slow (v_max <= v_rapid).
@@ -20,6 +22,7 @@
 //   small wiggles a discrete slip front makes on the way down).
 // * The run is periodic once the last `periodic_cycles` peaks agree within
 //   `periodic_tol` (relative); mu_M and S_c are then the means over those cycles.
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -88,6 +91,7 @@ class StickSlipAnalysis {
   double run_max_S_ = 0;  // running max of S~ for BRP peak detection
   double max_peak_ = 0;
   double last_slow_S_ = 0;
+  double peak_any_ = -INFINITY, U_peak_any_ = 0;  // the cycle's max over every sample
   bool have_sample_ = false;
 };
 
