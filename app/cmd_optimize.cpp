@@ -63,7 +63,11 @@ class OptimizeCommand : public Command {
     r.addFlag("verify", "verify", &verify_, "evaluate with the FEM and correct until it meets the target");
     r.add("verify", "verify-tol", &vo_.tol, "FEM: |mu_M - target| accepted", "-");
     r.add("verify", "max-evaluations", &vo_.max_evaluations, "FEM runs at most");
-    r.add("verify", "dx", &dx_, "FEM mesh size at the contact face", "length");
+    r.add("verify", "dx", &dx_, "FEM mesh size at the contact face (default: the simulate default mesh)",
+          "length");
+    r.add("verify", "grading", &grading_, "FEM mesh: cell growth ratio away from the contact face (1: uniform)",
+          "-");
+    r.add("verify", "dx-max", &dx_max_, "FEM mesh: largest graded cell (default H/4)", "length");
     r.add("verify", "error-dx", &error_dx_,
           "FEM error bar: the final design again at this dx (0: none; default 3/4 dx)", "length");
     r.add("verify", "cycles", &cycles_, "FEM: stop after this many bulk slips (periodic stops first)");
@@ -93,6 +97,10 @@ class OptimizeCommand : public Command {
     vo_.validate();
     require("dx", dx_, Range{0.0, p_.block.H / 2, true, false});
     require("error-dx", error_dx_, Range{0.0, p_.block.H / 2, false, false});
+    require("grading", grading_, Range{1.0, 1.5, true, true});
+    if (!reg_->given("dx-max")) dx_max_ = std::max(p_.block.H / 4, std::max(dx_, error_dx_));
+    require("dx-max", dx_max_ == 0 || dx_max_ >= std::max(dx_, error_dx_),
+            "must be 0 (no cap) or at least dx and error-dx");
     require("cycles", cycles_ >= 1, "must be >= 1");
     if (verify_) {  // pillars the FEM mesh can resolve
       if (!reg_->given("min-pillar")) p_.bounds.min_pillar = std::max(p_.bounds.min_pillar, 2 * dx_);
@@ -181,7 +189,7 @@ class OptimizeCommand : public Command {
     if (verify_) {
       j["converged"] = converged;
       j["message"] = message;
-      j["fem"] = {{"dx", dx_}, {"run_file", fem.run_file}, {"cache_dir", cache_dir_},
+      j["fem"] = {{"dx", dx_}, {"grading", grading_}, {"dx_max", dx_max_}, {"run_file", fem.run_file}, {"cache_dir", cache_dir_},
                   {"periodic", fem.periodic}};
       for (const auto& h : history)
         j["history"].push_back({{"nx", h.design.nx}, {"phi", h.design.phi}, {"depth", h.design.depth},
@@ -192,6 +200,8 @@ class OptimizeCommand : public Command {
     if (!mesh_out_.empty()) {
       MeshOptions mo;
       mo.dx = verify_ ? dx_ : std::min(dx_, (g.W / g.nx - g.grooveWidth()) / 2);
+      mo.grading = grading_;
+      mo.dx_max = dx_max_;
       writeMsh(generateMesh(g, mo), mesh_out_);
       j["mesh"] = mesh_out_;
     }
@@ -258,6 +268,7 @@ class OptimizeCommand : public Command {
             {"nu", num(m.nu)},     {"rho", num(m.rho)},       {"eta1", num(m.eta1)},
             {"eta2", num(m.eta2)}, {"mu-s", num(f.mu_s)},     {"mu-k", num(f.mu_k)},
             {"vc", num(f.vc)},     {"ve", num(f.ve)},         {"dx", num(dx_)},
+            {"grading", num(grading_)}, {"dx-max", num(dx_max_)},
             {"cycles", std::to_string(cycles_)}};
   }
 
@@ -270,7 +281,9 @@ class OptimizeCommand : public Command {
   VerifyOptions vo_;
   std::string objective_ = "contact", calibration_, cache_dir_ = "out/runs-cache";
   std::string out_ = "design.json", mesh_out_, plot_;
-  double dx_ = 1.0 / 6.0, error_dx_ = 0.125;
+  // The simulate default mesh (graded H/12 at the face, within 2% of the finest
+  // on the flat block) and its error bar from the graded H/16 mesh.
+  double dx_ = 1.0 / 12.0, error_dx_ = 1.0 / 16.0, grading_ = 1.2, dx_max_ = 0.25;
   int cycles_ = 8;
   bool verify_ = false, json_ = false;
 };

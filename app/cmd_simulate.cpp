@@ -78,8 +78,8 @@ class SimulateCommand : public Command {
     r.addConfigOption();
     addBlockParameters(r, loading_, design_, material_, friction_);
     r.add("mesh", "dx", &mesh_.dx,
-          "cell size at the contact face and plate edge (0: the default mesh, H/8, or finer "
-          "where the pillars need two cells)", "length");
+          "cell size at the contact face and plate edge (0: the default mesh: H/12, or finer "
+          "where the pillars need two cells, graded by 1.2 up to H/4)", "length");
     r.add("mesh", "grading", &mesh_.grading, "cell growth ratio away from contact and plate edge",
           "-");
     r.add("mesh", "dx-max", &mesh_.dx_max, "largest graded cell (0: no cap)", "length");
@@ -173,7 +173,7 @@ class SimulateCommand : public Command {
     material_.validate();
     friction_.validate();
     loading_.validate();
-    if (mesh_.dx == 0) mesh_.dx = defaultDx(g);
+    if (mesh_.dx == 0) applyDefaultMesh(g, mesh_, reg_->given("grading"), reg_->given("dx-max"));
     validate(g, mesh_);
     require("integrator", integrator_ == "explicit" || integrator_ == "implicit",
             "must be 'implicit' or 'explicit'");

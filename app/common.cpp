@@ -24,10 +24,11 @@ std::string shortest(double x) {
   return buf;
 }
 
-double defaultDx(const GrooveDesign& g) {
-  double dx = g.H / 8;
-  if (g.phi > 0) dx = std::min(dx, (g.W / g.nx - g.grooveWidth()) / 2);
-  return dx;
+void applyDefaultMesh(const GrooveDesign& g, MeshOptions& m, bool grading_given, bool dx_max_given) {
+  m.dx = g.H / 12;
+  if (g.phi > 0) m.dx = std::min(m.dx, (g.W / g.nx - g.grooveWidth()) / 2);
+  if (!grading_given) m.grading = 1.2;
+  if (!dx_max_given) m.dx_max = std::max(g.H / 4, m.dx);
 }
 
 GrooveDesign DesignInput::resolve(const ParamRegistry& reg) const {

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "groove/geometry/design.hpp"
+#include "groove/geometry/generator.hpp"
 #include "groove/solver/physics.hpp"
 #include "groove/solver/run_file.hpp"
 #include "params.hpp"
@@ -47,8 +48,11 @@ const char* version();
 /// The shortest text that reads back as the same double (CLI arguments, CSV).
 std::string shortest(double x);
 
-/// The default mesh size: H/8 (chosen from the convergence study, README), or
-/// finer where a pillar would be less than two cells wide.
-double defaultDx(const GrooveDesign& g);
+/// The default mesh (chosen from the flat-block benchmark, README "Speed and
+/// accuracy": the cheapest mesh whose mu_M is within 2% of the finest): cells of
+/// H/12 at the contact face and the plate edge, or finer where a pillar would be
+/// less than two cells wide, growing by 1.2 away from them up to H/4. Sets dx, and
+/// grading and dx_max unless the user gave them.
+void applyDefaultMesh(const GrooveDesign& g, MeshOptions& m, bool grading_given, bool dx_max_given);
 
 }  // namespace groove::app

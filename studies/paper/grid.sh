@@ -9,8 +9,9 @@ L="${L:-4}"
 NAME="${NAME:-grid}"
 if [ "$QUICK" = 1 ]; then PHIS=0,0.5; DEPTHS=0.5; PEXTS=0.003; else PHIS=0,0.25,0.5,0.75; DEPTHS="${DEPTHS:-0.05,0.1,0.25,0.5}"; PEXTS="${PEXTS:-0.003,0.006}"; fi
 header() {
-  printf '[sweep]\nmode = "list"\n[base]\nL = %s\nnx = 1\ndx = %s\ncycles = %s\nu-max = %s\n' \
-    "$L" "$1" "$CYCLES" "$(echo "$L" | awk '{print 0.02 * $1}')"
+  printf '[sweep]\nmode = "list"\n[base]\nL = %s\nnx = 1\ncycles = %s\nu-max = %s\n' \
+    "$L" "$CYCLES" "$(echo "$L" | awk '{print 0.02 * $1}')"
+  mesh_toml "$1"
 }
 { header "$DX"; "$PY" "$HERE/paperlib.py" cases pext="$PEXTS" phi="$PHIS" depth="$DEPTHS"; } | sweep "$NAME"
 # The convergence subset: the flat block and phi = 0.5, d = 0.5 at the lowest pressure.

@@ -1,5 +1,5 @@
 """Figs. 2, 4, 5, 8 and 15 from the runs of traces.sh.
-  plot_traces.py OUT      (reads OUT/traces and OUT/traces_snapshots, writes OUT/fig*.png,
+  plot_traces.py OUT      (reads OUT/traces, OUT/traces_snapshots and OUT/traces_fine, writes OUT/fig*.png,
                            OUT/fig4_precursor.gif and OUT/traces_summary.json)"""
 import json
 import os
@@ -23,6 +23,15 @@ snap = pl.runs(os.path.join(out, "traces_snapshots"))[0]
 mu_s, mu_k = flat.num("mu-s"), flat.num("mu-k")
 L = flat.num("L")
 summary = {}
+# The convergence check (pass 3 of traces.sh): both designs on the finer mesh.
+fine_dir = os.path.join(out, "traces_fine")
+if os.path.isdir(fine_dir):
+    for r in pl.runs(fine_dir):
+        coarse = runs[round(r.num("phi"), 6)]
+        summary["fine phi = %g" % r.num("phi")] = dict(
+            dx=r.num("dx"), mu_M=r.mu_M, S_c=r.S_c, periodic=bool(r.summary["periodic"]),
+            wall_s=float(r.summary["wall_s"]), dx_coarse=coarse.num("dx"),
+            mu_M_change=(coarse.mu_M - r.mu_M) / r.mu_M, S_c_change=coarse.S_c - r.S_c)
 
 # Fig. 2: F_T/F_N against U, mu_M of each design, mu_S and mu_K.
 fig, ax = plt.subplots(figsize=(7, 4))

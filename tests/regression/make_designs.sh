@@ -12,7 +12,7 @@ mkdir -p "$work"
 dx=0.16666666666666666
 for case in "0.27 0.003" "0.265 0.003" "0.27 0.006" "0.25 0.006" "0.23 0.006"; do
   set -- $case
-  "$groove" optimize --verify --target-mu "$1" --pext "$2" --dx "$dx" --error-dx 0 \
+  "$groove" optimize --verify --target-mu "$1" --pext "$2" --dx "$dx" --grading 1 --error-dx 0 \
     --cache-dir "$work/cache" --out "$work/design_$1_$2.json" || true  # kept only if converged
 done
 /usr/bin/python3 - "$work" "$dx" <<'PY'
