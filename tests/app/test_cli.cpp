@@ -60,6 +60,22 @@ TEST_F(Cli, ConfigFileWithFlagsOverridingIt) {
   EXPECT_NEAR(j["kappa"].get<double>(), 0.3, 1e-12);
 }
 
+TEST_F(Cli, DefaultMeshIsGradedH12OrTwoCellsPerPillar) {
+  auto mesh = [&](const std::string& args) {
+    const auto r = run("simulate --check " + args);
+    EXPECT_EQ(r.status, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    return std::array<double, 3>{j["dx"].get<double>(), j["grading"].get<double>(), j["dx-max"].get<double>()};
+  };
+  EXPECT_EQ(mesh("--phi 0"), (std::array<double, 3>{1.0 / 12, 1.2, 0.25}));
+  // n_x = 4, phi = 0.5: pillars 0.125 wide need dx = 0.0625
+  EXPECT_EQ(mesh("--nx 4 --phi 0.5"), (std::array<double, 3>{0.0625, 1.2, 0.25}));
+  // a given grading or cap is kept; a given dx is not the default mesh
+  EXPECT_EQ(mesh("--grading 1"), (std::array<double, 3>{1.0 / 12, 1.0, 0.25}));
+  EXPECT_EQ(mesh("--dx-max 0.5"), (std::array<double, 3>{1.0 / 12, 1.2, 0.5}));
+  EXPECT_EQ(mesh("--phi 0 --dx 0.125"), (std::array<double, 3>{0.125, 1.0, 0.0}));
+}
+
 TEST_F(Cli, SimulateWritesTheRunFile) {
   const Result r = run("theory --simulate --cycles 2 --phi 0 --out run.h5 --json");
   ASSERT_EQ(r.status, 0) << r.err;
