@@ -55,12 +55,24 @@ bool StickSlipAnalysis::add(const Sample& s) {
       current_.S_c = std::max(max_peak_, last_slow_S_);
       return false;
     }
-    // BRP peaks: a drop of peak_drop below the running maximum closes a peak.
-    if (s.S_tilde > run_max_S_) {
-      run_max_S_ = s.S_tilde;
-    } else if (s.S_tilde < run_max_S_ - opt_.peak_drop) {
-      max_peak_ = std::max(max_peak_, run_max_S_);
-      ++current_.brp_count;
+    // BRP peaks, with hysteresis peak_drop on both sides: a rise of peak_drop
+    // above the last trough arms a peak, a drop of peak_drop below its maximum
+    // closes it. A falling S~ alone is no peak: the cycle starts while the
+    // last bulk slip's S~ is still falling through rearm_level, and counting
+    // that fall made every cycle's S_c at least about rearm_level.
+    if (seeking_peak_) {
+      if (s.S_tilde > run_max_S_) {
+        run_max_S_ = s.S_tilde;
+      } else if (s.S_tilde < run_max_S_ - opt_.peak_drop) {
+        max_peak_ = std::max(max_peak_, run_max_S_);
+        ++current_.brp_count;
+        seeking_peak_ = false;
+        run_min_S_ = s.S_tilde;
+      }
+    } else if (s.S_tilde < run_min_S_) {
+      run_min_S_ = s.S_tilde;
+    } else if (s.S_tilde > run_min_S_ + opt_.peak_drop) {
+      seeking_peak_ = true;
       run_max_S_ = s.S_tilde;
     }
     if (s.v_max <= opt_.v_rapid) last_slow_S_ = s.S_tilde;
@@ -75,7 +87,8 @@ bool StickSlipAnalysis::add(const Sample& s) {
     current_.U_peak = s.U;
     peak_any_ = s.FT_FN;
     U_peak_any_ = s.U;
-    run_max_S_ = s.S_tilde;
+    seeking_peak_ = false;
+    run_min_S_ = s.S_tilde;
     max_peak_ = 0;
     last_slow_S_ = s.S_tilde;
     return true;
@@ -161,6 +174,8 @@ void StickSlipAnalysis::save(StateArchive& a) const {
   a.put("analysis.in_slip", (long long)in_slip_);
   a.put("analysis.have_sample", (long long)have_sample_);
   a.put("analysis.run_max_S", run_max_S_);
+  a.put("analysis.run_min_S", run_min_S_);
+  a.put("analysis.seeking_peak", (long long)seeking_peak_);
   a.put("analysis.max_peak", max_peak_);
   a.put("analysis.last_slow_S", last_slow_S_);
   a.put("analysis.peak_any", std::vector<double>{peak_any_, U_peak_any_});
@@ -177,6 +192,10 @@ void StickSlipAnalysis::load(const StateArchive& a) {
   in_slip_ = a.integer("analysis.in_slip") != 0;
   have_sample_ = a.integer("analysis.have_sample") != 0;
   run_max_S_ = a.real("analysis.run_max_S");
+  if (!a.has("analysis.run_min_S"))
+    throw std::runtime_error("checkpoint: the stick-slip analysis has another layout (no run_min_S)");
+  run_min_S_ = a.real("analysis.run_min_S");
+  seeking_peak_ = a.integer("analysis.seeking_peak") != 0;
   max_peak_ = a.real("analysis.max_peak");
   last_slow_S_ = a.real("analysis.last_slow_S");
   if (!a.has("analysis.peak_any"))

@@ -70,6 +70,25 @@ TEST(StickSlipAnalysis, PeakIgnoresImpulsesOfRapidPrecursors) {
   EXPECT_DOUBLE_EQ(b.events()[0].mu_peak, 0.33);
 }
 
+TEST(StickSlipAnalysis, TheFallOfTheLastSlipIsNoPrecursorPeak) {
+  // The cycle starts when the bulk slip's S~ falls below rearm_level (0.5) and
+  // S~ goes on falling: that fall is no BRP. With no BRP, S_c is the slow onset.
+  StickSlipAnalysis a(opts());
+  double t = 0;
+  auto add = [&](double F, double S, double v) { a.add({t, t, F, S, v}), t += 1; };
+  cycle(a, t, 0.30, 0.4, {});
+  add(0.1, 0.2, 0.5);  // the surface stuck (cycle 1 ends just before)
+  for (double S : {0.4, 0.8, 1.0}) add(0.2, S, 5.0);  // the next bulk slip...
+  for (double S : {0.9, 0.7, 0.495, 0.47, 0.4, 0.3, 0.1, 0.0}) add(0.1, S, 0.5);  // ...re-sticks gradually
+  for (int i = 0; i <= 10; ++i) add(0.1 + 0.01 * i, 0.03 * i, 0.5);  // quasi-static to 0.3
+  add(0.2, 0.9, 5.0);
+  add(0.15, 1.0, 5.0);
+  add(0.1, 0.0, 0.1);
+  ASSERT_EQ(a.cycles(), 3);
+  EXPECT_EQ(a.events()[2].brp_count, 0);
+  EXPECT_DOUBLE_EQ(a.events()[2].S_c, 0.3);
+}
+
 TEST(StickSlipAnalysis, PeriodicRegimeAndItsMeans) {
   StickSlipAnalysis a(opts());
   double t = 0;

@@ -12,8 +12,9 @@
 //   up to the onset of the bulk slip over the quasi-static samples (v_max <=
 //   v_rapid): not the impulses of landing contact nodes in the slip itself or in
 //   rapid precursors.
-// * A bounded rapid precursor (BRP) peak is a local maximum of S~ below 1 after
-//   which S~ drops by at least `peak_drop`. S_onset is S~ at the last sample
+// * A bounded rapid precursor (BRP) peak is a local maximum of S~ below 1 that
+//   rises at least `peak_drop` above the trough before it and drops at least
+//   `peak_drop` after it. S_onset is S~ at the last sample
 //   before the bulk slip at which the precursor was still slow (v_max <= v_rapid).
 //   S_c of a cycle is the largest of its BRP peaks and S_onset: the largest
 //   extent the precursor reached and survived (the paper takes "the maximum
@@ -88,7 +89,8 @@ class StickSlipAnalysis {
   std::vector<BulkSlip> events_;
   bool in_slip_ = false;
   BulkSlip current_;      // the cycle being accumulated
-  double run_max_S_ = 0;  // running max of S~ for BRP peak detection
+  bool seeking_peak_ = false;  // BRP detection: rising (max of the peak) or falling (trough)
+  double run_max_S_ = 0, run_min_S_ = 0;
   double max_peak_ = 0;
   double last_slow_S_ = 0;
   double peak_any_ = -INFINITY, U_peak_any_ = 0;  // the cycle's max over every sample
