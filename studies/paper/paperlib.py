@@ -98,6 +98,37 @@ def mu_closed_form(kap, pext, alpha, L=4.0, **kw):
     return c["mu_k"] + (c["mu_s"] - c["mu_k"]) * sc_closed_form(kap, pext, alpha, L, **kw)
 
 
+def reanalyse_sc(run, full_tol=1e-9, rearm=0.5, drop=0.02):
+    """S_c per cycle from a run's stored trace by the rules of solver/stick_slip.cpp
+    (BRP peaks with hysteresis `drop` on both sides, S_onset at the last sample with
+    v_max <= 5 V): for run files written before that rule (groove 0.1.0+8f346ac).
+    The trace keeps a sample when S~ moved by 0.005 (or U, F_T/F_N moved), so the
+    values agree with the solver's to about 0.005."""
+    S, v = run.ts["S_tilde"], run.ts["v_max"]
+    v_rapid = 5 * run.num("V")
+    out, in_slip, seeking, run_max, run_min, max_peak, last_slow = [], False, False, 0.0, S[0], 0.0, S[0]
+    for s, vm in zip(S, v):
+        if not in_slip:
+            if s >= 1 - full_tol:
+                in_slip = True
+                out.append(max(max_peak, last_slow))
+                continue
+            if seeking:
+                if s > run_max:
+                    run_max = s
+                elif s < run_max - drop:
+                    max_peak, seeking, run_min = max(max_peak, run_max), False, s
+            elif s < run_min:
+                run_min = s
+            elif s > run_min + drop:
+                seeking, run_max = True, s
+            if vm <= v_rapid:
+                last_slow = s
+        elif s < rearm:
+            in_slip, seeking, run_min, max_peak, last_slow = False, False, s, 0.0, s
+    return np.array(out)
+
+
 def pick_snapshots(run):
     """U_1..U_4 of the last cycle (as in the paper's Fig. 4) and animation frames.
     U_1: S~ first reaches 0.05 after the surface re-stuck (S~ at its least); U_3:
