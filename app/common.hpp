@@ -49,10 +49,10 @@ const char* version();
 std::string shortest(double x);
 
 /// The default mesh (chosen from the flat-block benchmark, README "Speed and
-/// accuracy": the cheapest mesh whose mu_M is within 2% of the finest): cells of
-/// H/12 at the contact face and the plate edge, or finer where a pillar would be
-/// less than two cells wide, growing by 1.2 away from them up to H/4. Sets dx, and
-/// grading and dx_max unless the user gave them.
+/// accuracy": the cheapest mesh whose mu_M is within 2% of the finest): dx = H/12,
+/// or finer where a pillar would be less than two cells wide, graded by 1.2 up to
+/// H/4 (x cells dx; z cells dx at the contact face and the plate edge; y cells dx
+/// at the pushed end y = 0). Sets dx, and grading and dx_max unless given.
 void applyDefaultMesh(const GrooveDesign& g, MeshOptions& m, bool grading_given, bool dx_max_given);
 
 }  // namespace groove::app

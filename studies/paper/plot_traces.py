@@ -79,10 +79,11 @@ mirror = np.nonzero(x < 0.5 * W - 1e-9)[0] if half else np.array([], dtype=int)
 x = np.concatenate([x, W - x[mirror]])
 y = np.concatenate([y, y[mirror]])
 tri = mtri.Triangulation(y, x)
-# Triangles across a groove have no material: drop those longer than 1.5 dx.
+# Triangles across a groove have no material: drop those wider than 1.6 dx in x
+# (the face has x cells of dx; a graded mesh grows its y cells away from the plate).
 dx = snap.num("dx")
 t = tri.triangles
-edge = np.max([np.hypot(y[t[:, i]] - y[t[:, j]], x[t[:, i]] - x[t[:, j]]) for i, j in ((0, 1), (1, 2), (2, 0))], axis=0)
+edge = np.max([np.abs(x[t[:, i]] - x[t[:, j]]) for i, j in ((0, 1), (1, 2), (2, 0))], axis=0)
 tri.set_mask(edge > 1.6 * dx)
 
 
