@@ -26,6 +26,8 @@ class MeshCommand : public Command {
           "cell growth ratio away from the contact face and the plate edge, 1 <= grading <= 1.5",
           "-");
     r.add("mesh", "dx-max", &opt_.dx_max, "largest graded cell (0: no cap)", "length");
+    r.addFlag("mesh", "uniform-y", &opt_.uniform_y,
+              "graded meshes: keep y cells dx (grade z only, the whole contact face at dx)");
     r.addFlag("mesh", "half", &opt_.half, "mesh x in [0, W/2] with a symmetry face at x = W/2");
     r.add("mesh", "msh-version", &version_, "gmsh file format: 4.1 or 2.2");
     r.add("output", "out", &out_, "output .msh file")->required();

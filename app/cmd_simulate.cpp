@@ -83,6 +83,8 @@ class SimulateCommand : public Command {
     r.add("mesh", "grading", &mesh_.grading, "cell growth ratio away from contact and plate edge",
           "-");
     r.add("mesh", "dx-max", &mesh_.dx_max, "largest graded cell (0: no cap)", "length");
+    r.addFlag("mesh", "uniform-y", &mesh_.uniform_y,
+              "graded meshes: keep y cells dx (grade z only, the whole contact face at dx)");
     r.addFlag("mesh", "full", &full_,
               "solve the full block (default: the half model x in [0, W/2]; every design is "
               "symmetric about x = W/2)");

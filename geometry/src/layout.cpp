@@ -69,7 +69,7 @@ Layout makeLayout(const GrooveDesign& g, const MeshOptions& o) {
   lay.z.size = SizeField{o.dx, o.grading, o.dx_max, {0.0, plate}};
 
   lay.y.breaks = {0.0, g.L};
-  lay.y.size = SizeField{o.dx, o.grading, o.dx_max, {0.0}};
+  lay.y.size = SizeField{o.dx, o.uniform_y ? 1.0 : o.grading, o.dx_max, {0.0}};
 
   countCells(lay.x);
   countCells(lay.z);

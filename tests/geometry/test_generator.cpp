@@ -209,6 +209,13 @@ TEST(Generator, GradingRefinesTowardContactAndPlateEdge) {
     const std::vector<double> v = levels(c, axis);
     for (std::size_t i = 0; i + 1 < v.size(); ++i) EXPECT_LT(v[i + 1] - v[i], 3.3 * dx);
   }
+
+  // uniform_y grades z only: y keeps the uniform mesh's levels, z the graded one's.
+  MeshOptions zonly = options(dx, true, ratio);
+  zonly.uniform_y = true;
+  const Mesh zg = generateMesh(g, zonly);
+  EXPECT_EQ(levels(zg, 1), levels(uniform, 1));
+  EXPECT_EQ(levels(zg, 2), levels(graded, 2));
 }
 
 // gmsh is not thread-safe: concurrent callers are serialised, and each gets its mesh.

@@ -21,6 +21,7 @@ struct MeshOptions {
   double dx = 1.0 / 48.0;  ///< cell size (the finest when graded), 0 < dx <= H/2; paper: H/48
   double grading = 1.0;    ///< cell growth ratio away from contact and plate edge; 1..1.5
   double dx_max = 0.0;     ///< cap on graded cell sizes, dx <= dx_max; 0: no cap
+  bool uniform_y = false;  ///< graded: keep y cells dx (grade z only; the whole face at dx)
   bool half = false;       ///< mesh x in [0, W/2] with a "symmetry" face at x = W/2
   bool verbose = false;    ///< let gmsh print its log
   long long max_tets = 30'000'000;  ///< refuse larger meshes (about 10 GiB while meshing)
