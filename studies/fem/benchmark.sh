@@ -2,7 +2,8 @@
 # The run-time-against-error benchmark, one command: the flat block (P_ext = 0.003,
 # half model) to periodic stick-slip with the explicit reference and the implicit
 # integrator on the same meshes, the implicit alone on finer uniform and graded
-# meshes, then the table (Markdown) and the Pareto picture (PNG) of wall time
+# meshes (graded: cells growing by 1.2 in z and y; gradedz: in z only, the contact
+# face uniform at dx), then the table (Markdown) and the Pareto picture (PNG) of wall time
 # against the mu_M error relative to the Richardson-extrapolated (or finest) value.
 # Two lanes side by side, one thread per run: the explicit runs one after the other
 # on one core, the implicit runs on the other, so every explicit/implicit ratio is
@@ -32,6 +33,7 @@ implicit_lane() {
   for dx in $fine; do
     run "implicit_$dx" --dx "$dx"
     run "graded_$dx" --dx "$dx" --grading 1.2 --dx-max 0.25
+    run "gradedz_$dx" --dx "$dx" --grading 1.2 --dx-max 0.25 --uniform-y  # z only: the face at dx
   done
 }
 explicit_lane & lane=$!

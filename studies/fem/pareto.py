@@ -89,7 +89,7 @@ def main():
                   f"(fits to the measured meshes) -> at H/48 explicit {we / 3600:.0f} h, implicit "
                   f"{wi / 3600:.1f} h per run on one core.")
     fig, ax = plt.subplots(figsize=(7, 5))
-    for kind, m in (("explicit", "s"), ("implicit", "o"), ("graded", "^")):
+    for kind, m in (("explicit", "s"), ("implicit", "o"), ("graded", "^"), ("gradedz", "v")):
         pts = sorted((r for r in runs if r["kind"] == kind), key=lambda r: r["wall"])
         if not pts:
             continue
