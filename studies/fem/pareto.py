@@ -30,7 +30,10 @@ def main():
     for path in glob.glob(os.path.join(a.dir, "*.json")):
         name = os.path.basename(path)[:-5]
         kind, dx = name.split("_", 1)
-        j = json.load(open(path))
+        try:
+            j = json.load(open(path))
+        except ValueError:  # a run still writing its summary
+            continue
         if j.get("mu_M") is None:
             continue
         imp = j.get("implicit", {})
