@@ -129,6 +129,28 @@ def reanalyse_sc(run, full_tol=1e-9, rearm=0.5, drop=0.02):
     return np.array(out)
 
 
+def reanalyse_mu_peaks(run, rearm=0.5):
+    """mu_peak per cycle from the stored trace over the quasi-static samples (v_max <=
+    5 V), the solver's rule since 0.1.0+c61b2b8, for older run files. F_T/F_N is
+    stored when it moved by 1e-3, so the peaks are good to about 1e-3."""
+    U, mu, S, v = run.ts["U"], run.ts["FT_FN"], run.ts["S_tilde"], run.ts["v_max"]
+    v_rapid, on = 5 * run.num("V"), run.events["U"]
+    peaks, start = [], -np.inf
+    for k, u in enumerate(on):
+        if k > 0:  # the cycle starts when the last slip's S~ fell below rearm
+            after = np.nonzero((U > on[k - 1]) & (S < rearm))[0]
+            start = U[after[0]] if len(after) else u
+        m = (U >= start) & (U <= u) & (v <= v_rapid)
+        peaks.append(mu[m].max() if m.any() else mu[(U >= start) & (U <= u)].max())
+    return np.array(peaks)
+
+
+def mean_over_last(values, periodic, n=3):
+    """The solver's mean: the last n cycles when periodic, else the last n + 1 after the first."""
+    k = n if periodic else min(n + 1, len(values) - 1)
+    return float(np.mean(values[-k:])) if k >= 1 else float(values[-1])
+
+
 def pick_snapshots(run):
     """U_1..U_4 of the last cycle (as in the paper's Fig. 4) and animation frames.
     U_1: S~ first reaches 0.05 after the surface re-stuck (S~ at its least); U_3:

@@ -1,5 +1,8 @@
 """Fig. 14: S_c and mu_M against n_x from nx.sh.
-  plot_nx.py OUT [OUT2 ...]   (each OUT/nx a sweep at one mesh; the picture goes to the first OUT)"""
+  plot_nx.py [--reanalyse] OUT [OUT2 ...]   (each OUT/nx a sweep at one mesh; the picture goes
+                                            to the first OUT)
+  --reanalyse: mu_M and S_c from the stored traces by the solver's current rules, for run
+  files written before the stick-slip analysis fixes of 0.1.0+c61b2b8 and +8f346ac."""
 import json
 import os
 import sys
@@ -11,10 +14,23 @@ import matplotlib.pyplot as plt
 
 import paperlib as pl
 
-out = sys.argv[1]
+args = sys.argv[1:]
+reanalyse = "--reanalyse" in args
+args = [a for a in args if a != "--reanalyse"]
+out = args[0]
+
+
+def observables(r):
+    if not reanalyse:
+        return r.mu_M, r.S_c
+    periodic = bool(r.summary["periodic"])
+    return (pl.mean_over_last(pl.reanalyse_mu_peaks(r), periodic),
+            pl.mean_over_last(pl.reanalyse_sc(r), periodic))
+
+
 fig, axes = plt.subplots(1, 2, figsize=(9, 3.6))
 summary = []
-for k, d in enumerate(sys.argv[1:]):
+for k, d in enumerate(args):
     runs = pl.runs(os.path.join(d, "nx"))
     mu_s, mu_k = runs[0].num("mu-s"), runs[0].num("mu-k")
     dx = runs[0].num("dx")
@@ -23,10 +39,11 @@ for k, d in enumerate(sys.argv[1:]):
         nx = [int(r.num("nx")) for r in rs]
         style = ("o-", "s--", "^:")[k % 3]
         label = "P_ext = %g, dx = %.4g" % (p, dx)
-        axes[0].plot(nx, [r.S_c for r in rs], style, label=label)
-        axes[1].plot(nx, [r.mu_M for r in rs], style, label=label)
-        summary += [dict(pext=p, nx=n, dx=dx, mu_M=r.mu_M, S_c=r.S_c, wall_s=float(r.summary["wall_s"]))
-                    for n, r in zip(nx, rs)]
+        obs = [observables(r) for r in rs]
+        axes[0].plot(nx, [o[1] for o in obs], style, label=label)
+        axes[1].plot(nx, [o[0] for o in obs], style, label=label)
+        summary += [dict(pext=p, nx=n, dx=dx, mu_M=o[0], S_c=o[1], wall_s=float(r.summary["wall_s"]),
+                         reanalysed=reanalyse) for n, r, o in zip(nx, rs, obs)]
 axes[1].axhline(mu_s, ls=":", color="gray")
 axes[1].axhline(mu_k, ls="--", color="gray")
 axes[0].set(xlabel="n_x", ylabel="S_c", ylim=(0, 1.05))
