@@ -189,8 +189,8 @@ class OptimizeCommand : public Command {
     if (verify_) {
       j["converged"] = converged;
       j["message"] = message;
-      j["fem"] = {{"dx", dx_}, {"grading", grading_}, {"dx_max", dx_max_}, {"run_file", fem.run_file}, {"cache_dir", cache_dir_},
-                  {"periodic", fem.periodic}};
+      j["fem"] = {{"dx", dx_},           {"grading", grading_},   {"dx_max", dx_max_},
+                  {"run_file", fem.run_file}, {"cache_dir", cache_dir_}, {"periodic", fem.periodic}};
       for (const auto& h : history)
         j["history"].push_back({{"nx", h.design.nx}, {"phi", h.design.phi}, {"depth", h.design.depth},
                                 {"mu_M_reduced", h.mu_red}, {"mu_M_fem", orNull(h.mu_fem)},
@@ -281,8 +281,8 @@ class OptimizeCommand : public Command {
   VerifyOptions vo_;
   std::string objective_ = "contact", calibration_, cache_dir_ = "out/runs-cache";
   std::string out_ = "design.json", mesh_out_, plot_;
-  // The simulate default mesh (graded H/12 at the face, within 2% of the finest
-  // on the flat block) and its error bar from the graded H/16 mesh.
+  // The simulate default mesh (dx = H/12 graded by 1.2 up to H/4: within 2% of the
+  // finest mesh on the flat block) and its error bar from the same family at H/16.
   double dx_ = 1.0 / 12.0, error_dx_ = 1.0 / 16.0, grading_ = 1.2, dx_max_ = 0.25;
   int cycles_ = 8;
   bool verify_ = false, json_ = false;
