@@ -7,6 +7,7 @@
 #   OUT       where runs, indices and PNGs go (default out/studies)
 #   CYCLES    bulk slips per run at most     (default 8)
 #   QUICK=1   a smoke run on tiny meshes (the ctest uses it): few cases, H/4
+#   RANKS     MPI ranks per sweep (default 1: in turn; 3 = two workers on two cores)
 # Every run goes through `groove sweep`, so a study started again reuses every
 # finished run (the cache key is every resolved input plus the code version).
 set -euo pipefail
@@ -38,6 +39,11 @@ sweep() {
   cat > "$OUT/$name.toml"
   echo "== $name: $(grep -c '^\[\[case\]\]' "$OUT/$name.toml" || true) cases" >&2
   local t0=$SECONDS
-  "$GROOVE" sweep --config "$OUT/$name.toml" --out "$OUT/$name" > /dev/null
-  echo "$name $((SECONDS - t0)) s (threads $OMP_NUM_THREADS, $(date -u +%FT%TZ))" >> "$OUT/wall_times.txt"
+  if [ "${RANKS:-1}" -gt 1 ]; then
+    local root=(); [ "$(id -u)" = 0 ] && root=(--allow-run-as-root)
+    mpirun "${root[@]}" --oversubscribe -n "$RANKS" "$GROOVE" sweep --config "$OUT/$name.toml" --out "$OUT/$name" > /dev/null
+  else
+    "$GROOVE" sweep --config "$OUT/$name.toml" --out "$OUT/$name" > /dev/null
+  fi
+  echo "$name $((SECONDS - t0)) s (threads $OMP_NUM_THREADS, ranks ${RANKS:-1}, $(date -u +%FT%TZ))" >> "$OUT/wall_times.txt"
 }
