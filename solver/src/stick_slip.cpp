@@ -36,13 +36,12 @@ bool StickSlipAnalysis::add(const Sample& s) {
   // < 5e-5 (relative; every flat-block benchmark run). A cycle without a slow
   // sample falls back to the maximum over all of its samples.
   if (!in_slip_) {
-    if (!have_sample_ || s.FT_FN > peak_any_) peak_any_ = s.FT_FN, U_peak_any_ = s.U;
+    if (s.FT_FN > peak_any_) peak_any_ = s.FT_FN, U_peak_any_ = s.U;
     if (s.v_max <= opt_.v_rapid && s.FT_FN > current_.mu_peak) {
       current_.mu_peak = s.FT_FN;
       current_.U_peak = s.U;
     }
   }
-  have_sample_ = true;
 
   if (!in_slip_) {
     if (full) {  // onset of a bulk slip
@@ -172,7 +171,6 @@ void StickSlipAnalysis::save(StateArchive& a) const {
   a.put("analysis.events", ev);
   a.put("analysis.current", pack(current_));
   a.put("analysis.in_slip", (long long)in_slip_);
-  a.put("analysis.have_sample", (long long)have_sample_);
   a.put("analysis.run_max_S", run_max_S_);
   a.put("analysis.run_min_S", run_min_S_);
   a.put("analysis.seeking_peak", (long long)seeking_peak_);
@@ -190,7 +188,6 @@ void StickSlipAnalysis::load(const StateArchive& a) {
   for (std::size_t i = 0; i < ev.size(); i += kSlipSize) events_.push_back(unpack(&ev[i]));
   current_ = unpack(cur.data());
   in_slip_ = a.integer("analysis.in_slip") != 0;
-  have_sample_ = a.integer("analysis.have_sample") != 0;
   run_max_S_ = a.real("analysis.run_max_S");
   if (!a.has("analysis.run_min_S"))
     throw std::runtime_error("checkpoint: the stick-slip analysis has another layout (no run_min_S)");

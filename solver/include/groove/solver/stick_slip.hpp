@@ -94,7 +94,6 @@ class StickSlipAnalysis {
   double max_peak_ = 0;
   double last_slow_S_ = 0;
   double peak_any_ = -INFINITY, U_peak_any_ = 0;  // the cycle's max over every sample
-  bool have_sample_ = false;
 };
 
 /// The stop rules every stick-slip run shares: a number of bulk slips, the
