@@ -98,21 +98,29 @@ def mu_closed_form(kap, pext, alpha, L=4.0, **kw):
     return c["mu_k"] + (c["mu_s"] - c["mu_k"]) * sc_closed_form(kap, pext, alpha, L, **kw)
 
 
-def reanalyse_sc(run, full_tol=1e-9, rearm=0.5, drop=0.02):
-    """S_c per cycle from a run's stored trace by the rules of solver/stick_slip.cpp
-    (BRP peaks with hysteresis `drop` on both sides, S_onset at the last sample with
-    v_max <= 5 V): for run files written before that rule (groove 0.1.0+8f346ac).
-    The trace keeps a sample when S~ moved by 0.005 (or U, F_T/F_N moved), so the
-    values agree with the solver's to about 0.005 (measured: exactly on 40 of the 41
-    runs of session 5's studies, by 0.004 on the other)."""
-    S, v = run.ts["S_tilde"], run.ts["v_max"]
+def reanalyse(run, full_tol=1e-9, rearm=0.5, drop=0.02):
+    """(mu_peak, S_c) per cycle from a run's stored trace by the rules of
+    solver/stick_slip.cpp since 0.1.0+8f346ac, one pass as StickSlipAnalysis::add:
+    mu_peak over the quasi-static samples (v_max <= 5 V; all samples if a cycle has
+    none), BRP peaks with hysteresis `drop` on both sides, S_onset at the last slow
+    sample. For run files written before those rules. The trace keeps a sample when
+    S~ moved by 0.005 or F_T/F_N by 1e-3 (or U moved), so the values agree with the
+    solver's to about that (measured: S_c exactly on 40 of the 41 runs of session
+    5's studies, by 0.004 on the other)."""
+    S, v, F = run.ts["S_tilde"], run.ts["v_max"], run.ts["FT_FN"]
     v_rapid = 5 * run.num("V")
-    out, in_slip, seeking, run_max, run_min, max_peak, last_slow = [], False, False, 0.0, 0.0, 0.0, 0.0
-    for s, vm in zip(S, v):
+    mus, scs = [], []
+    in_slip, seeking, run_max, run_min, max_peak, last_slow = False, False, 0.0, 0.0, 0.0, 0.0
+    mu_peak = peak_any = -np.inf
+    for s, vm, f in zip(S, v, F):
         if not in_slip:
+            peak_any = max(peak_any, f)
+            if vm <= v_rapid:
+                mu_peak = max(mu_peak, f)
             if s >= 1 - full_tol:
                 in_slip = True
-                out.append(max(max_peak, last_slow))
+                mus.append(mu_peak if mu_peak > -np.inf else peak_any)
+                scs.append(max(max_peak, last_slow))
                 continue
             if seeking:
                 if s > run_max:
@@ -125,25 +133,10 @@ def reanalyse_sc(run, full_tol=1e-9, rearm=0.5, drop=0.02):
                 seeking, run_max = True, s
             if vm <= v_rapid:
                 last_slow = s
-        elif s < rearm:
+        elif s < rearm:  # re-stuck: this sample opens the next cycle
             in_slip, seeking, run_min, max_peak, last_slow = False, False, s, 0.0, s
-    return np.array(out)
-
-
-def reanalyse_mu_peaks(run, rearm=0.5):
-    """mu_peak per cycle from the stored trace over the quasi-static samples (v_max <=
-    5 V), the solver's rule since 0.1.0+c61b2b8, for older run files. F_T/F_N is
-    stored when it moved by 1e-3, so the peaks are good to about 1e-3."""
-    U, mu, S, v = run.ts["U"], run.ts["FT_FN"], run.ts["S_tilde"], run.ts["v_max"]
-    v_rapid, on = 5 * run.num("V"), run.events["U"]
-    peaks, start = [], -np.inf
-    for k, u in enumerate(on):
-        if k > 0:  # the cycle starts when the last slip's S~ fell below rearm
-            after = np.nonzero((U > on[k - 1]) & (S < rearm))[0]
-            start = U[after[0]] if len(after) else u
-        m = (U >= start) & (U <= u) & (v <= v_rapid)
-        peaks.append(mu[m].max() if m.any() else mu[(U >= start) & (U <= u)].max())
-    return np.array(peaks)
+            mu_peak, peak_any = (f if vm <= v_rapid else -np.inf), f
+    return np.array(mus), np.array(scs)
 
 
 def mean_over_last(values, periodic, n=3):

@@ -24,8 +24,8 @@ def observables(r):
     if not reanalyse:
         return r.mu_M, r.S_c
     periodic = bool(r.summary["periodic"])
-    return (pl.mean_over_last(pl.reanalyse_mu_peaks(r), periodic),
-            pl.mean_over_last(pl.reanalyse_sc(r), periodic))
+    mus, scs = pl.reanalyse(r)
+    return pl.mean_over_last(mus, periodic), pl.mean_over_last(scs, periodic)
 
 
 fig, axes = plt.subplots(1, 2, figsize=(9, 3.6))
