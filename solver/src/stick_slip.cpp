@@ -41,9 +41,6 @@ bool StickSlipAnalysis::add(const Sample& s) {
       current_.mu_peak = s.FT_FN;
       current_.U_peak = s.U;
     }
-  }
-
-  if (!in_slip_) {
     if (full) {  // onset of a bulk slip
       in_slip_ = true;
       if (current_.mu_peak == -INFINITY) current_.mu_peak = peak_any_, current_.U_peak = U_peak_any_;
