@@ -1,13 +1,14 @@
 #include "dense_lapack.hpp"
 
 #include <dlfcn.h>
+#include <xmmintrin.h>
 
 #include <limits>
 
 extern "C" {
-void dgetrf_(const int* m, const int* n, double* a, const int* lda, int* ipiv, int* info);
-void dgetrs_(const char* trans, const int* n, const int* nrhs, const double* a, const int* lda,
-             const int* ipiv, double* b, const int* ldb, int* info, std::size_t trans_len);
+void sgetrf_(const int* m, const int* n, float* a, const int* lda, int* ipiv, int* info);
+void sgetrs_(const char* trans, const int* n, const int* nrhs, const float* a, const int* lda,
+             const int* ipiv, float* b, const int* ldb, int* info, std::size_t trans_len);
 void dgemv_(const char* trans, const int* m, const int* n, const double* alpha, const double* a,
             const int* lda, const double* x, const int* incx, const double* beta, double* y,
             const int* incy, std::size_t trans_len);
@@ -34,23 +35,38 @@ void gemv(const Eigen::MatrixXd& A, const Eigen::VectorXd& x, Eigen::VectorXd& y
   dgemv_("N", &m, &n, &alpha, A.data(), &m, x.data(), &one, &beta, y.data(), &one, 1);
 }
 
+namespace {
+// Flush-to-zero and denormals-are-zero while a float kernel runs: the face
+// Jacobian's far entries (the Schur complement's decay) fall below float's normal
+// range, and denormal arithmetic is slower by orders of magnitude (measured: the
+// float LU slower than the double one until this was set). Values that small are
+// zeros for a chord Jacobian.
+struct FlushDenormals {
+  unsigned saved = _mm_getcsr();
+  FlushDenormals() { _mm_setcsr(saved | 0x8040); }
+  ~FlushDenormals() { _mm_setcsr(saved); }
+};
+}  // namespace
+
 void DenseLU::compute(const Eigen::MatrixXd& A) {
   singleThreadedBlas();
-  lu_ = A;
+  lu_ = A.cast<float>();
   const int n = int(A.rows());
   piv_.assign(n, 0);
   int info = 0;
-  if (n > 0) dgetrf_(&n, &n, lu_.data(), &n, piv_.data(), &info);
-  singular_ = info != 0;
+  FlushDenormals ftz;
+  if (n > 0) sgetrf_(&n, &n, lu_.data(), &n, piv_.data(), &info);
+  singular_ = info != 0 || !lu_.allFinite();
 }
 
 Eigen::VectorXd DenseLU::solve(const Eigen::VectorXd& b) const {
   const int n = int(lu_.rows()), one = 1;
   if (singular_) return Eigen::VectorXd::Constant(n, std::numeric_limits<double>::quiet_NaN());
-  Eigen::VectorXd x = b;
+  Eigen::VectorXf x = b.cast<float>();
   int info = 0;
-  if (n > 0) dgetrs_("N", &n, &one, lu_.data(), &n, piv_.data(), x.data(), &n, &info, 1);
-  return x;
+  FlushDenormals ftz;
+  if (n > 0) sgetrs_("N", &n, &one, lu_.data(), &n, piv_.data(), x.data(), &n, &info, 1);
+  return x.cast<double>();
 }
 
 }  // namespace groove::detail

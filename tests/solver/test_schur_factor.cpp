@@ -1,11 +1,13 @@
 // SchurFactor against dense linear algebra on an SPD matrix with the structure
 // of an FEM iteration matrix (a 3D grid Laplacian plus a mass shift).
 #include <gtest/gtest.h>
+#include <cmath>
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
 
 #include "groove/solver/schur_factor.hpp"
+#include "../../solver/src/dense_lapack.hpp"  // private to the solver: the chord LU
 
 using groove::detail::SchurFactor;
 
@@ -72,4 +74,27 @@ TEST(SchurFactor, RefusesAnIndefiniteMatrix) {
   A.coeffRef(5, 5) = -10;
   SchurFactor sf;
   EXPECT_FALSE(sf.compute(A, 32));
+}
+
+// The face Newton's chord LU (single precision, private to solver/src): the
+// corrections it returns are float-accurate, entries below float's normal range
+// (the far entries of a Schur complement) act as zeros instead of making NaNs, and
+// chord steps with it converge to the double solution, because the residual is
+// evaluated in double.
+TEST(DenseLU, FloatLUConvergesChordStepsToTheDoubleSolution) {
+  const int n = 60;
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) J(i, j) = std::pow(0.5, 4.0 * std::abs(i - j)) * (i == j ? 4.0 : -1.0);
+  J(0, n - 1) = J(n - 1, 0) = 1e-42;  // far below float's normal range (1.2e-38)
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, -1.0, 1.0).array().cos();
+  groove::detail::DenseLU lu;
+  lu.compute(J);
+  const Eigen::VectorXd x_ref = J.partialPivLu().solve(b);
+  Eigen::VectorXd x = lu.solve(b);
+  ASSERT_TRUE(x.allFinite());
+  EXPECT_LT((x - x_ref).norm(), 1e-5 * x_ref.norm());
+  EXPECT_GT((x - x_ref).norm(), 1e-12 * x_ref.norm());  // it is float
+  for (int it = 0; it < 4; ++it) x -= lu.solve(J * x - b);
+  EXPECT_LT((x - x_ref).norm(), 1e-14 * x_ref.norm());
 }
