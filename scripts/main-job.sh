@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The main job on built-in defaults: grooves for mu_M = 0.27 at P_ext = 0.003 (the
 # paper's material and block), proposed by the reduced model (alpha = 0.2) and
-# verified and corrected with the 3D FEM at dx = H/6, with an error bar from
-# dx = H/8. Writes out/design.json, out/design.msh and out/design_trace.png;
+# verified and corrected with the 3D FEM on the default mesh (graded from dx = H/12),
+# with an error bar from graded H/16. Writes out/design.json, out/design.msh and
+# out/design_trace.png;
 # FEM runs are cached in out/runs-cache (a second run reuses them).
 set -euo pipefail
 cd "$(dirname "$0")/.."
