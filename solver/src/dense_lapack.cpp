@@ -1,7 +1,9 @@
 #include "dense_lapack.hpp"
 
 #include <dlfcn.h>
+#if defined(__SSE__)
 #include <xmmintrin.h>
+#endif
 
 #include <limits>
 
@@ -41,11 +43,15 @@ namespace {
 // range, and denormal arithmetic is slower by orders of magnitude (measured: the
 // float LU slower than the double one until this was set). Values that small are
 // zeros for a chord Jacobian.
+#if defined(__SSE__)
 struct FlushDenormals {
   unsigned saved = _mm_getcsr();
-  FlushDenormals() { _mm_setcsr(saved | 0x8040); }
+  FlushDenormals() { _mm_setcsr(saved | 0x8040); }  // FTZ | DAZ
   ~FlushDenormals() { _mm_setcsr(saved); }
 };
+#else
+struct FlushDenormals {};  // elsewhere only slower, not different in what it converges to
+#endif
 }  // namespace
 
 void DenseLU::compute(const Eigen::MatrixXd& A) {
