@@ -189,7 +189,7 @@ class OptimizeCommand : public Command {
     if (verify_) {
       j["converged"] = converged;
       j["message"] = message;
-      j["fem"] = {{"dx", dx_},           {"grading", grading_},   {"dx_max", dx_max_},
+      j["fem"] = {{"dx", dx_}, {"grading", grading_}, {"dx_max", dx_max_},
                   {"run_file", fem.run_file}, {"cache_dir", cache_dir_}, {"periodic", fem.periodic}};
       for (const auto& h : history)
         j["history"].push_back({{"nx", h.design.nx}, {"phi", h.design.phi}, {"depth", h.design.depth},
