@@ -97,6 +97,9 @@ class SimulateCommand : public Command {
           "implicit: a step rejected below this size fails the run with a diagnosis", "time");
     r.add("integrator", "newton-tol", &implicit_.newton_tol,
           "implicit: Newton stops at a full step below this times (V + max |v|)", "-");
+    r.addFlag("integrator", "double-solves", &double_solves_,
+              "implicit: sparse triangular solves in double precision (default: single, for the "
+              "stage corrections; the check of that choice)");
     r.add("integrator", "rungs", &implicit_.rungs,
           "implicit: step sizes on the ladder 2^(k/rungs) (one factorization per rung)");
     r.add("integrator", "cache", &implicit_.cache, "implicit: factorizations kept in memory");
@@ -179,6 +182,7 @@ class SimulateCommand : public Command {
     validate(g, mesh_);
     require("integrator", integrator_ == "explicit" || integrator_ == "implicit",
             "must be 'implicit' or 'explicit'");
+    implicit_.single_solves = !double_solves_;
     implicit_.validate();
     require("max-steps", max_steps_ >= 0, "must be >= 0");
     require("cycles", sim_.cycles >= 0, "must be >= 0");
@@ -456,6 +460,7 @@ class SimulateCommand : public Command {
   bool full_ = false, quiet_ = false, resolved_ = false, error_estimate_ = false;
   double error_ratio_ = 1.5, error_order_ = 1.0;
   MeshOptions second_;
+  bool double_solves_ = false;
   std::string integrator_ = "implicit", out_, snapshots_, checkpoint_, resume_, ckpt_path_;
   std::unique_ptr<StateArchive> resume_state_;
   int max_steps_ = 0;

@@ -1,9 +1,6 @@
 #include "dense_lapack.hpp"
 
 #include <dlfcn.h>
-#if defined(__SSE__)
-#include <xmmintrin.h>
-#endif
 
 #include <limits>
 
@@ -14,6 +11,9 @@ void sgetrs_(const char* trans, const int* n, const int* nrhs, const float* a, c
 void dgemv_(const char* trans, const int* m, const int* n, const double* alpha, const double* a,
             const int* lda, const double* x, const int* incx, const double* beta, double* y,
             const int* incy, std::size_t trans_len);
+void dsymv_(const char* uplo, const int* n, const double* alpha, const double* a, const int* lda,
+            const double* x, const int* incx, const double* beta, double* y, const int* incy,
+            std::size_t uplo_len);
 }
 
 namespace groove::detail {
@@ -37,22 +37,15 @@ void gemv(const Eigen::MatrixXd& A, const Eigen::VectorXd& x, Eigen::VectorXd& y
   dgemv_("N", &m, &n, &alpha, A.data(), &m, x.data(), &one, &beta, y.data(), &one, 1);
 }
 
-namespace {
-// Flush-to-zero and denormals-are-zero while a float kernel runs: the face
-// Jacobian's far entries (the Schur complement's decay) fall below float's normal
-// range, and denormal arithmetic is slower by orders of magnitude (measured: the
-// float LU slower than the double one until this was set). Values that small are
-// zeros for a chord Jacobian.
-#if defined(__SSE__)
-struct FlushDenormals {
-  unsigned saved = _mm_getcsr();
-  FlushDenormals() { _mm_setcsr(saved | 0x8040); }  // FTZ | DAZ
-  ~FlushDenormals() { _mm_setcsr(saved); }
-};
-#else
-struct FlushDenormals {};  // elsewhere only slower, not different in what it converges to
-#endif
-}  // namespace
+void symv(const Eigen::MatrixXd& A, const Eigen::VectorXd& x, Eigen::VectorXd& y) {
+  const int n = int(A.rows()), one = 1;
+  y.resize(n);
+  if (n == 0) return;
+  singleThreadedBlas();
+  const double alpha = 1.0, beta = 0.0;
+  dsymv_("L", &n, &alpha, A.data(), &n, x.data(), &one, &beta, y.data(), &one, 1);
+}
+
 
 void DenseLU::compute(const Eigen::MatrixXd& A) {
   singleThreadedBlas();

@@ -5,6 +5,9 @@
 // x86-64 (SSE2). Private to solver/src.
 #include <Eigen/Dense>
 #include <vector>
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
 
 namespace groove::detail {
 
@@ -15,6 +18,25 @@ void singleThreadedBlas();
 
 // y = A x (dgemv).
 void gemv(const Eigen::MatrixXd& A, const Eigen::VectorXd& x, Eigen::VectorXd& y);
+
+// y = A x for a symmetric A from its lower triangle (dsymv): half the memory traffic
+// of gemv, which is what a matrix-vector product of this size costs.
+void symv(const Eigen::MatrixXd& A, const Eigen::VectorXd& x, Eigen::VectorXd& y);
+
+// Flush-to-zero and denormals-are-zero while a float kernel runs: the face
+// Jacobian's far entries (the Schur complement's decay) and the far fill of the
+// sparse factor fall below float's normal range, and denormal arithmetic is slower
+// by orders of magnitude (measured: the float LU slower than the double one until
+// this was set). Values that small are zeros at float precision anyway.
+#if defined(__SSE__)
+struct FlushDenormals {
+  unsigned saved = _mm_getcsr();
+  FlushDenormals() { _mm_setcsr(saved | 0x8040); }  // FTZ | DAZ
+  ~FlushDenormals() { _mm_setcsr(saved); }
+};
+#else
+struct FlushDenormals {};  // elsewhere only slower, not different in what it converges to
+#endif
 
 // LU with partial pivoting in single precision (sgetrf / sgetrs), for the face
 // Newton's chord iteration: the LU only maps residuals to corrections, the residual

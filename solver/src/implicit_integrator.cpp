@@ -22,6 +22,13 @@ void ImplicitOptions::validate() const {
 
 
 namespace {
+// K and C are symmetric, so K x = K^T x, and the transposed product reads each row
+// of the column-major storage in one pass: a gather with one store per row, where
+// K x itself scatters a store per entry (measured: a third of the time in sparse
+// products).
+Eigen::VectorXd sym(const fem::SparseMatrix& A, const Eigen::VectorXd& x) {
+  return A.transpose() * x;
+}
 double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
@@ -165,6 +172,7 @@ ImplicitIntegrator::Factor& ImplicitIntegrator::factor(double d) {
     std::vector<int> tmap(block_.numDofs(), -1);
     for (int i = 0; i < nb; ++i) tmap[bulk_[i]] = i;
     for (std::size_t j = 0; j < face_.size(); ++j) tmap[face_[j]] = nb + int(j);
+    nf->schur.setSinglePrecision(opt_.single_solves);
     if (!nf->schur.compute(detail::submatrix(nf->A, tmap, n, tmap, n), nb))
       throw std::runtime_error("implicit: the iteration matrix is not positive definite");
     ++stats_.factorizations;
@@ -202,11 +210,15 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
   Eigen::VectorXd vk = Eigen::VectorXd::Zero(q_.size());
   const double U = drive_.displacement(ts);
   for (int k : known_) vk[k] = ((mask[k] == 1 ? U : 0.0) - qbase[k]) / d;
-  // b = M v_base + d (f_p - K q_base) - A v_known (A v_known from the known columns only).
-  Eigen::VectorXd bfull = M_.cwiseProduct(vbase) + d * (block_.pressureForce() - K_ * qbase);
-  for (int k : known_)
-    if (vk[k] != 0.0)
-      for (fem::SparseMatrix::InnerIterator it(F.A, k); it; ++it) bfull[it.row()] -= it.value() * vk[k];
+  // The unknown w = v - vk (zero on the known dofs) is found as a correction to the
+  // guess w_g (out.v on the free dofs): the right-hand side is the stage residual at
+  // v_g = vk + w_g, r = M (v_base - v_g) + d (f_p - C v_g - K (q_base + d v_g)),
+  // which is small, so solves in single precision keep the accuracy of double ones.
+  Eigen::VectorXd wg = out.v;
+  for (int k : known_) wg[k] = 0;
+  const Eigen::VectorXd vg = vk + wg;
+  const Eigen::VectorXd bfull = M_.cwiseProduct(vbase - vg) +
+                                d * (block_.pressureForce() - sym(C_, vg) - sym(K_, qbase + d * vg));
   Eigen::VectorXd r(nb + nt), y;
   for (int i = 0; i < nb; ++i) r[i] = bfull[bulk_[i]];
   for (int j = 0; j < nt; ++j) r[nb + j] = bfull[face_[j]];
@@ -214,16 +226,19 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
   const Eigen::VectorXd gt = F.schur.condense(r, y);  // y: the forward solve, for expand()
   stats_.t_solve += now() - ts0;
   ++stats_.solves;
-  Eigen::VectorXd g(nx);
-  for (int a = 0; a < nx; ++a) g[a] = gt[xface_[a]];
+  // The face equations for w itself: g = g_t + S w_g (condensing A w_g gives S w_g).
+  Eigen::VectorXd wgx(nx), g, gzw;
+  for (int a = 0; a < nx; ++a) wgx[a] = wg[face_[xface_[a]]];
+  detail::symv(F.S, wgx, g);
+  detail::gemv(F.Gz, wgx, gzw);
+  for (int a = 0; a < nx; ++a) g[a] += gt[xface_[a]];
   // Normal forces of the closed nodes, affine in x: f_z = fz0 + Gz x / d.
   Eigen::VectorXd fz0 = Eigen::VectorXd::Zero(nn);
   for (int i = 0; i < nn; ++i)
-    if (!open_[i]) fz0[i] = -gt[zface_[i]] / d;
+    if (!open_[i]) fz0[i] = -(gt[zface_[i]] + gzw[i]) / d;
 
   // Semismooth Newton on H(x) = S x - d F(x) - g.
-  Eigen::VectorXd vc(nx);
-  for (int a = 0; a < nx; ++a) vc[a] = out.v[face_[xface_[a]]];
+  Eigen::VectorXd vc = wgx;
   std::vector<int> tslot(2 * nn, -1);  // (node, k) -> index in x
   for (int i = 0; i < 2 * nn; ++i)
     if (tslot_face_[i] >= 0) tslot[i] = xslot_[tslot_face_[i]];
@@ -248,7 +263,7 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
   };
   auto residual = [&](const Eigen::VectorXd& x, Eigen::VectorXd& H, Linearization& lin) {
     normalForces(x);
-    detail::gemv(F.S, x, H);
+    detail::symv(F.S, x, H);  // S is symmetric
     H -= g;
     lin.J.resize(nn);
     lin.w.setZero(nx);
@@ -334,12 +349,12 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
       return false;
     }
     Eigen::VectorXd wt = Eigen::VectorXd::Zero(nt);
-    for (int a = 0; a < nx; ++a) wt[xface_[a]] = vc[a];
+    for (int a = 0; a < nx; ++a) wt[xface_[a]] = vc[a] - wgx[a];
     ts0 = now();
-    const Eigen::VectorXd vb = F.schur.expand(y, wt);
+    const Eigen::VectorXd vb = F.schur.expand(y, wt);  // the bulk's correction
     stats_.t_solve += now() - ts0;
     out.v = vk;
-    for (int i = 0; i < nb; ++i) out.v[bulk_[i]] = vb[i];
+    for (int i = 0; i < nb; ++i) out.v[bulk_[i]] = wg[bulk_[i]] + vb[i];
     for (int a = 0; a < nx; ++a) out.v[face_[xface_[a]]] = vc[a];
     out.q = qbase + d * out.v;
     out.a = (out.v - vbase) / d;
@@ -352,11 +367,13 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
 void ImplicitIntegrator::reactions(Stage& s) const {
   // On the known dofs: the substrate / plate / symmetry force M a - (f_p - K q - C v)
   // (K, C symmetric: a row is a column); zero elsewhere, where it balances. Only the
-  // accepted step's end needs it.
+  // accepted step's end needs it, and only on the plate and the contact (the
+  // symmetry face's reactions are not used).
   s.f_sub = Eigen::VectorXd::Zero(q_.size());
   const Eigen::VectorXd& fp = block_.pressureForce();
+  const auto& mask = block_.constraintMask();
   for (int k : known_)
-    s.f_sub[k] = M_[k] * s.a[k] - fp[k] + K_.col(k).dot(s.q) + C_.col(k).dot(s.v);
+    if (mask[k] != 2) s.f_sub[k] = M_[k] * s.a[k] - fp[k] + K_.col(k).dot(s.q) + C_.col(k).dot(s.v);
 }
 
 double ImplicitIntegrator::errorNorm(double h, double d, const Stage& s0, const Stage& sg,
@@ -372,7 +389,7 @@ double ImplicitIntegrator::errorNorm(double h, double d, const Stage& s0, const 
   for (int k : known_) rq[k] = rv[k] = 0;
   // Filter through (I - d J)^-1: (A - d J_F) e_v = M r_v - d K r_q on the free
   // dofs (the closed contact holds: e = 0 there).
-  const Eigen::VectorXd rhs = M_.cwiseProduct(rv) - d * (K_ * rq);
+  const Eigen::VectorXd rhs = M_.cwiseProduct(rv) - d * sym(K_, rq);
   Eigen::VectorXd r(nb + nt), y;
   for (int i = 0; i < nb; ++i) r[i] = rhs[bulk_[i]];
   for (int j = 0; j < nt; ++j) r[nb + j] = rhs[face_[j]];
@@ -467,7 +484,7 @@ void ImplicitIntegrator::step() {
     e_.plate_work += r * 0.5 * (FT_ + FT1) * dU;
     e_.pressure_work += r * block_.pressureForce().dot(s1.q - q_);
     // Trapezoid rule; the powers at t_n are the ones computed at the end of the last step.
-    const double visc1 = s1.v.dot(C_ * s1.v), fric1 = frictionPower(s1.v, s1.fz);
+    const double visc1 = s1.v.dot(sym(C_, s1.v)), fric1 = frictionPower(s1.v, s1.fz);
     e_.viscous += r * 0.5 * h * (visc_power_ + visc1);
     e_.friction += r * 0.5 * h * (fric_power_ + fric1);
     visc_power_ = visc1;

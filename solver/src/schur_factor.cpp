@@ -13,6 +13,7 @@ struct SchurFactor::Impl {
   cholmod_common c;
   cholmod_factor* L = nullptr;
   std::vector<int> perm;  // factored row k is the original dof perm[k]
+  std::vector<float> xf;  // the supernodes' values in single precision (setSinglePrecision)
   Impl() {
     singleThreadedBlas();
     cholmod_start(&c);
@@ -88,6 +89,7 @@ bool SchurFactor::compute(const Eigen::SparseMatrix<double>& A, int nb) {
     if ((k < nb) != (P[k] < nb)) throw std::logic_error("SchurFactor: trailing dofs not last");
   m.perm.assign(P, P + n_);
   cholmod_factorize(&cs, m.L, &m.c);
+  m.xf.clear();
   if (m.c.status != CHOLMOD_OK || m.L->minor != m.L->n) return false;
   if (!m.L->is_super) throw std::logic_error("SchurFactor: CHOLMOD gave a simplicial factor");
 
@@ -112,6 +114,7 @@ bool SchurFactor::compute(const Eigen::SparseMatrix<double>& A, int nb) {
   S_.setZero(nt, nt);
   S_.selfadjointView<Eigen::Lower>().rankUpdate(Ltt);
   S_ = S_.selfadjointView<Eigen::Lower>();
+  if (single_) setSinglePrecision(true);
   return true;
 }
 
@@ -122,70 +125,115 @@ void dtrsv_(const char* uplo, const char* trans, const char* diag, const int* n,
 void dgemv_(const char* trans, const int* m, const int* n, const double* alpha, const double* a,
             const int* lda, const double* x, const int* incx, const double* beta, double* y,
             const int* incy, std::size_t);
+void strsv_(const char* uplo, const char* trans, const char* diag, const int* n, const float* a,
+            const int* lda, float* x, const int* incx, std::size_t, std::size_t, std::size_t);
+void sgemv_(const char* trans, const int* m, const int* n, const float* alpha, const float* a,
+            const int* lda, const float* x, const int* incx, const float* beta, float* y,
+            const int* incy, std::size_t);
 }
-}  // namespace
+// The BLAS of one precision.
+void trsv(const char* trans, int n, const double* a, int lda, double* x) {
+  const int one = 1;
+  dtrsv_("L", trans, "N", &n, a, &lda, x, &one, 1, 1, 1);
+}
+void trsv(const char* trans, int n, const float* a, int lda, float* x) {
+  const int one = 1;
+  strsv_("L", trans, "N", &n, a, &lda, x, &one, 1, 1, 1);
+}
+void gemv(const char* trans, int m, int n, double alpha, const double* a, int lda, const double* x,
+          double beta, double* y) {
+  const int one = 1;
+  dgemv_(trans, &m, &n, &alpha, a, &lda, x, &one, &beta, y, &one, 1);
+}
+void gemv(const char* trans, int m, int n, float alpha, const float* a, int lda, const float* x,
+          float beta, float* y) {
+  const int one = 1;
+  sgemv_(trans, &m, &n, &alpha, a, &lda, x, &one, &beta, y, &one, 1);
+}
 
-namespace {
 // One supernode's columns in the leading block: k1 .. k1 + nc (nc < the supernode's
 // width where it straddles the boundary), its nsrow x width values Ld (column-major),
 // and the rows below those columns.
+template <class T>
 struct LeadingPanel {
   int k1, nc, nsrow, m;
-  const double* Ld;
+  const T* Ld;
   const int* rows;
 };
+template <class T>
 struct Supernodes {
   const int *super, *pi, *px, *s;
-  const double* x;
+  const T* x;
   std::size_t n;
-  explicit Supernodes(const cholmod_factor* L)
+  Supernodes(const cholmod_factor* L, const T* values)
       : super(static_cast<const int*>(L->super)), pi(static_cast<const int*>(L->pi)),
-        px(static_cast<const int*>(L->px)), s(static_cast<const int*>(L->s)),
-        x(static_cast<const double*>(L->x)), n(L->nsuper) {}
+        px(static_cast<const int*>(L->px)), s(static_cast<const int*>(L->s)), x(values),
+        n(L->nsuper) {}
   bool leading(std::size_t k, int nb) const { return super[k] < nb; }
-  LeadingPanel panel(std::size_t k, int nb) const {
+  LeadingPanel<T> panel(std::size_t k, int nb) const {
     const int k1 = super[k], nc = std::min(super[k + 1], nb) - k1, nsrow = pi[k + 1] - pi[k];
     return {k1, nc, nsrow, nsrow - nc, x + px[k], s + pi[k] + nc};
   }
 };
-}  // namespace
 
 // The triangular solves over the leading columns only, supernode by supernode (in
 // the factor's order). Forward: x_b <- L_bb^-1 x_b, and the trailing entries pick
 // up -L_tb x_b, which is g_t = r_t - L_tb L_bb^-1 r_b = L_tt y_t: the dense L_tt
 // is never touched (with CHOLMOD's full solves it was solved with and multiplied
 // back, 4 n_t^2 flops per stage, the largest dense block of the factor).
-void SchurFactor::forwardLeading(Eigen::VectorXd& x) const {
-  const Supernodes sn(impl_->L);
-  const int one = 1;
-  const double p1 = 1.0, z0 = 0.0;
-  Eigen::VectorXd t;
-  for (std::size_t k = 0; k < sn.n && sn.leading(k, nb_); ++k) {
-    const LeadingPanel P = sn.panel(k, nb_);
-    dtrsv_("L", "N", "N", &P.nc, P.Ld, &P.nsrow, x.data() + P.k1, &one, 1, 1, 1);
+template <class T>
+void forward(const Supernodes<T>& sn, int nb, T* x) {
+  std::vector<T> t;
+  for (std::size_t k = 0; k < sn.n && sn.leading(k, nb); ++k) {
+    const LeadingPanel<T> P = sn.panel(k, nb);
+    trsv("N", P.nc, P.Ld, P.nsrow, x + P.k1);
     if (P.m == 0) continue;
     t.resize(P.m);
-    dgemv_("N", &P.m, &P.nc, &p1, P.Ld + P.nc, &P.nsrow, x.data() + P.k1, &one, &z0, t.data(), &one, 1);
+    gemv("N", P.m, P.nc, T(1), P.Ld + P.nc, P.nsrow, x + P.k1, T(0), t.data());
     for (int i = 0; i < P.m; ++i) x[P.rows[i]] -= t[i];
   }
 }
 
 // Back: with the trailing entries set to x_t, x_b <- L_bb^-T (x_b - L_tb^T x_t ...).
-void SchurFactor::backLeading(Eigen::VectorXd& x) const {
-  const Supernodes sn(impl_->L);
-  const int one = 1;
-  const double m1 = -1.0, p1 = 1.0;
-  Eigen::VectorXd t;
+template <class T>
+void back(const Supernodes<T>& sn, int nb, T* x) {
+  std::vector<T> t;
   for (std::size_t k = sn.n; k-- > 0;) {
-    if (!sn.leading(k, nb_)) continue;
-    const LeadingPanel P = sn.panel(k, nb_);
+    if (!sn.leading(k, nb)) continue;
+    const LeadingPanel<T> P = sn.panel(k, nb);
     if (P.m > 0) {
       t.resize(P.m);
       for (int i = 0; i < P.m; ++i) t[i] = x[P.rows[i]];
-      dgemv_("T", &P.m, &P.nc, &m1, P.Ld + P.nc, &P.nsrow, t.data(), &one, &p1, x.data() + P.k1, &one, 1);
+      gemv("T", P.m, P.nc, T(-1), P.Ld + P.nc, P.nsrow, t.data(), T(1), x + P.k1);
     }
-    dtrsv_("L", "T", "N", &P.nc, P.Ld, &P.nsrow, x.data() + P.k1, &one, 1, 1, 1);
+    trsv("T", P.nc, P.Ld, P.nsrow, x + P.k1);
   }
+}
+}  // namespace
+
+void SchurFactor::setSinglePrecision(bool single) {
+  single_ = single;
+  Impl& m = *impl_;
+  m.xf.clear();
+  if (!single || !m.L) return;
+  const auto* x = static_cast<const double*>(m.L->x);
+  m.xf.assign(x, x + static_cast<const int*>(m.L->px)[m.L->nsuper]);
+}
+
+void SchurFactor::forwardLeading(Eigen::VectorXd& x) const {
+  if (!single_) return forward(Supernodes<double>(impl_->L, static_cast<const double*>(impl_->L->x)), nb_, x.data());
+  Eigen::VectorXf xf = x.cast<float>();
+  FlushDenormals ftz;
+  forward(Supernodes<float>(impl_->L, impl_->xf.data()), nb_, xf.data());
+  x = xf.cast<double>();
+}
+
+void SchurFactor::backLeading(Eigen::VectorXd& x) const {
+  if (!single_) return back(Supernodes<double>(impl_->L, static_cast<const double*>(impl_->L->x)), nb_, x.data());
+  Eigen::VectorXf xf = x.cast<float>();
+  FlushDenormals ftz;
+  back(Supernodes<float>(impl_->L, impl_->xf.data()), nb_, xf.data());
+  x = xf.cast<double>();
 }
 
 Eigen::VectorXd SchurFactor::condense(const Eigen::VectorXd& r, Eigen::VectorXd& y) const {

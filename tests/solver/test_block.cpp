@@ -206,3 +206,30 @@ TEST(ImplicitIntegrator, AgreesWithTheExplicitReferenceOnACoarseCycle) {
   EXPECT_NEAR(ai.events()[0].U, ae.events()[0].U, 0.01 * ae.events()[0].U);
   EXPECT_LT(im.energies().relativeResidual(), 0.01);
 }
+
+// The stages' sparse solves in single precision (the default) against double ones:
+// each stage solves for a correction to its guess, so the cycle's mu_M peak must
+// agree far inside the local-error tolerance (1e-3): within a tenth of it.
+TEST(ImplicitIntegrator, SinglePrecisionSolvesAgreeWithDoubleOnACoarseCycle) {
+  const BlockModel b = makeBlock(1.0, 0.0, 0.0, 1, 0.25);
+  const RelaxationResult r = relax(b);
+  StickSlipOptions so;
+  so.v_rapid = 5 * b.loading().V;
+  SimulationOptions opt;
+  opt.cycles = 1;
+  opt.u_max = 0.02;
+  double peak[2], U[2];
+  for (int single = 0; single < 2; ++single) {
+    ImplicitOptions io;
+    io.single_solves = single == 1;
+    ImplicitIntegrator im(b, r, io);
+    StickSlipAnalysis a(so);
+    const SimulationResult res = runStickSlip(b, im, opt, a, nullptr);
+    ASSERT_EQ(a.cycles(), 1) << res.stop_reason;
+    peak[single] = a.events()[0].mu_peak;
+    U[single] = a.events()[0].U;
+    EXPECT_LT(im.energies().relativeResidual(), 0.01);
+  }
+  EXPECT_NEAR(peak[1], peak[0], 1e-4 * peak[0]);
+  EXPECT_NEAR(U[1], U[0], 1e-4 * U[0]);
+}

@@ -69,6 +69,43 @@ TEST(SchurFactor, MatchesDenseSchurComplementAndSolves) {
   EXPECT_LT((D * x - r).norm(), 1e-11 * r.norm());
 }
 
+// Single-precision solves (what the implicit stages use): on their own float
+// accurate, and in the correction form x = x_g + A^-1 (r - A x_g) their error is
+// float-sized relative to the correction x - x_g, not to x: the stages' right-hand
+// sides are residuals at a guess, so the solves cost half and lose nothing.
+TEST(SchurFactor, SinglePrecisionSolvesAreAccurateForCorrections) {
+  const int n1 = 9, n2 = 7, n3 = 6, nt = n1 * n2, n = n1 * n2 * n3, nb = n - nt;
+  const Eigen::SparseMatrix<double> G = gridMatrix(n1, n2, n3);
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> P(n);
+  for (int a = 0; a < n; ++a) P.indices()[a] = (a + nb) % n;
+  Eigen::SparseMatrix<double> A;
+  A = G.twistedBy(P);
+  SchurFactor sd, sf;
+  sf.setSinglePrecision(true);
+  ASSERT_TRUE(sd.compute(A, nb));
+  ASSERT_TRUE(sf.compute(A, nb));
+  EXPECT_EQ((sf.schur() - sd.schur()).norm(), 0.0);  // the Schur complement stays double
+  auto solve = [&](const SchurFactor& f, const Eigen::VectorXd& r) {
+    Eigen::VectorXd y, x(n);
+    const Eigen::VectorXd xt = f.schur().llt().solve(f.condense(r, y));
+    x << f.expand(y, xt), xt;
+    return x;
+  };
+  const Eigen::VectorXd x_true = Eigen::VectorXd::LinSpaced(n, 0.3, 2.0).array().sin() + 1.5;
+  const Eigen::VectorXd r = A * x_true;
+  const double e_double = (solve(sd, r) - x_true).norm() / x_true.norm();
+  const double e_single = (solve(sf, r) - x_true).norm() / x_true.norm();
+  EXPECT_LT(e_double, 1e-14);
+  EXPECT_LT(e_single, 1e-6);
+  EXPECT_GT(e_single, 1e-12);  // it is float
+  // A guess off by 1e-3: the corrected solution is float-accurate relative to 1e-3.
+  const Eigen::VectorXd dx = 1e-3 * Eigen::VectorXd::LinSpaced(n, -1.0, 1.0).array().cos();
+  const Eigen::VectorXd x_g = x_true + dx;
+  const Eigen::VectorXd x = x_g + solve(sf, r - A * x_g);
+  EXPECT_LT((x - x_true).norm(), 1e-6 * dx.norm());
+  EXPECT_LT((x - x_true).norm(), 1e-3 * e_single * x_true.norm());
+}
+
 TEST(SchurFactor, RefusesAnIndefiniteMatrix) {
   Eigen::SparseMatrix<double> A = gridMatrix(4, 4, 3);
   A.coeffRef(5, 5) = -10;

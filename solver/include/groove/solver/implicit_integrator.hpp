@@ -48,6 +48,9 @@ struct ImplicitOptions {
   int cache = 48;         ///< factorizations kept (one per step size)
   int rungs = 2;          ///< step-size ladder 2^(k/rungs): rungs per doubling
   double newton_tol = 1e-11;  ///< Newton stops at a full step below this x (V + max|v|)
+  /// The sparse triangular solves with a single-precision copy of the factor (each
+  /// stage solves for a correction to its guess, so they lose nothing measurable).
+  bool single_solves = true;
   void validate() const;
 };
 

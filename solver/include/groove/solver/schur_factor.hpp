@@ -35,6 +35,10 @@ class SchurFactor {
   /// x_b = A_bb^-1 (r_b - A_bt x_t), with y from condense() of the same r.
   Eigen::VectorXd expand(const Eigen::VectorXd& y, const Eigen::VectorXd& xt) const;
   Eigen::VectorXd solveLeading(const Eigen::VectorXd& r) const;  ///< A_bb^-1 r
+  /// Condense and expand with a single-precision copy of the factor (the Schur
+  /// complement stays the double one). For right-hand sides that are residuals:
+  /// the solves' relative error is then that of a correction, ~1e-7 cond(A_bb).
+  void setSinglePrecision(bool single);
   long factorNonZeros() const;
   int leading() const { return nb_; }
 
@@ -44,6 +48,7 @@ class SchurFactor {
   void backLeading(Eigen::VectorXd& x) const;
   Impl* impl_;
   int nb_ = 0, n_ = 0;
+  bool single_ = false;
   Eigen::MatrixXd S_;
 };
 
