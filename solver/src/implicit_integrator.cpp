@@ -1,5 +1,6 @@
 #include "groove/solver/implicit_integrator.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -68,6 +69,11 @@ ImplicitIntegrator::ImplicitIntegrator(const BlockModel& block, const Relaxation
   if (opt_.dt_max <= 0) opt_.dt_max = block.design().L * 1e-4 / block.loading().V;
   K_ = block.bulk().stiffness();
   C_ = block.bulk().viscosity();
+  K_.makeCompressed();
+  C_.makeCompressed();
+  same_pattern_ = K_.nonZeros() == C_.nonZeros() &&
+                  std::equal(K_.outerIndexPtr(), K_.outerIndexPtr() + K_.outerSize() + 1, C_.outerIndexPtr()) &&
+                  std::equal(K_.innerIndexPtr(), K_.innerIndexPtr() + K_.nonZeros(), C_.innerIndexPtr());
   M_ = block.mass();
   open_.assign(block.contact().nodes.size(), 0);
   for (std::size_t i = 0; i < open_.size(); ++i) open_[i] = relaxed.state[i] == 'o';
@@ -77,6 +83,9 @@ ImplicitIntegrator::ImplicitIntegrator(const BlockModel& block, const Relaxation
   q_ = relaxed.u;
   v_ = Eigen::VectorXd::Zero(ndof);
   a_ = v_;
+  Kq_ = sym(K_, q_);
+  Kv_ = v_;
+  Cv_ = v_;
   fz_ = relaxed.f_z;
   ft_ = relaxed.f_t;
   h_ = h_ref_ = opt_.dt_initial;
@@ -198,8 +207,34 @@ ImplicitIntegrator::Factor& ImplicitIntegrator::factor(double d) {
   return *f;
 }
 
+void ImplicitIntegrator::products(const Eigen::VectorXd& x, Eigen::VectorXd& Kx,
+                                  Eigen::VectorXd& Cx) const {
+  if (!same_pattern_) {
+    Kx = sym(K_, x);
+    Cx = sym(C_, x);
+    return;
+  }
+  // Both in one pass over the shared pattern (symmetric: column j is row j).
+  const int n = int(K_.outerSize());
+  const int *outer = K_.outerIndexPtr(), *inner = K_.innerIndexPtr();
+  const double *kv = K_.valuePtr(), *cv = C_.valuePtr();
+  Kx.resize(n);
+  Cx.resize(n);
+  for (int j = 0; j < n; ++j) {
+    double sk = 0, sc = 0;
+    for (int p = outer[j]; p < outer[j + 1]; ++p) {
+      const double xi = x[inner[p]];
+      sk += kv[p] * xi;
+      sc += cv[p] * xi;
+    }
+    Kx[j] = sk;
+    Cx[j] = sc;
+  }
+}
+
 bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
-                                    const Eigen::VectorXd& vbase, double ts, Stage& out) {
+                                    const Eigen::VectorXd& vbase, const Eigen::VectorXd& Kqbase,
+                                    double ts, Stage& out) {
   Factor& F = factor(d);
   const auto& law = block_.law();
   const auto& mask = block_.constraintMask();
@@ -217,8 +252,16 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
   Eigen::VectorXd wg = out.v;
   for (int k : known_) wg[k] = 0;
   const Eigen::VectorXd vg = vk + wg;
-  const Eigen::VectorXd bfull = M_.cwiseProduct(vbase - vg) +
-                                d * (block_.pressureForce() - sym(C_, vg) - sym(K_, qbase + d * vg));
+  // K v_g and C v_g from the guess's products: v_g differs from out.v on known dofs only.
+  Eigen::VectorXd Kvg = out.Kv, Cvg = out.Cv;
+  for (int k : known_) {
+    const double dk = vg[k] - out.v[k];
+    if (dk == 0.0) continue;
+    for (fem::SparseMatrix::InnerIterator it(K_, k); it; ++it) Kvg[it.row()] += it.value() * dk;
+    for (fem::SparseMatrix::InnerIterator it(C_, k); it; ++it) Cvg[it.row()] += it.value() * dk;
+  }
+  const Eigen::VectorXd bfull =
+      M_.cwiseProduct(vbase - vg) + d * (block_.pressureForce() - Cvg - Kqbase - d * Kvg);
   Eigen::VectorXd r(nb + nt), y;
   for (int i = 0; i < nb; ++i) r[i] = bfull[bulk_[i]];
   for (int j = 0; j < nt; ++j) r[nb + j] = bfull[face_[j]];
@@ -358,6 +401,8 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
     for (int a = 0; a < nx; ++a) out.v[face_[xface_[a]]] = vc[a];
     out.q = qbase + d * out.v;
     out.a = (out.v - vbase) / d;
+    products(out.v, out.Kv, out.Cv);
+    out.Kq = Kqbase + d * out.Kv;
     normalForces(vc);
     out.fz = fzu.cwiseMax(0.0);
     return out.v.allFinite();
@@ -373,7 +418,7 @@ void ImplicitIntegrator::reactions(Stage& s) const {
   const Eigen::VectorXd& fp = block_.pressureForce();
   const auto& mask = block_.constraintMask();
   for (int k : known_)
-    if (mask[k] != 2) s.f_sub[k] = M_[k] * s.a[k] - fp[k] + K_.col(k).dot(s.q) + C_.col(k).dot(s.v);
+    if (mask[k] != 2) s.f_sub[k] = M_[k] * s.a[k] - fp[k] + s.Kq[k] + s.Cv[k];
 }
 
 double ImplicitIntegrator::errorNorm(double h, double d, const Stage& s0, const Stage& sg,
@@ -381,15 +426,20 @@ double ImplicitIntegrator::errorNorm(double h, double d, const Stage& s0, const 
   Factor& F = factor(d);
   const int ndof = block_.numDofs(), nb = int(bulk_.size()), nt = int(face_.size());
   const int nx = int(xface_.size());
-  Eigen::VectorXd rq(ndof), rv(ndof);
+  Eigen::VectorXd rq(ndof), rv(ndof), Krq(ndof);
   for (int i = 0; i < ndof; ++i) {
     rq[i] = trbdf2::errorFromSlopes(h, s0.v[i], sg.v[i], s1.v[i]);
     rv[i] = trbdf2::errorFromSlopes(h, s0.a[i], sg.a[i], s1.a[i]);
+    Krq[i] = trbdf2::errorFromSlopes(h, s0.Kv[i], sg.Kv[i], s1.Kv[i]);  // K rq: it is linear
   }
-  for (int k : known_) rq[k] = rv[k] = 0;
+  for (int k : known_) {
+    if (rq[k] != 0.0)
+      for (fem::SparseMatrix::InnerIterator it(K_, k); it; ++it) Krq[it.row()] -= it.value() * rq[k];
+    rq[k] = rv[k] = 0;
+  }
   // Filter through (I - d J)^-1: (A - d J_F) e_v = M r_v - d K r_q on the free
   // dofs (the closed contact holds: e = 0 there).
-  const Eigen::VectorXd rhs = M_.cwiseProduct(rv) - d * sym(K_, rq);
+  const Eigen::VectorXd rhs = M_.cwiseProduct(rv) - d * Krq;
   Eigen::VectorXd r(nb + nt), y;
   for (int i = 0; i < nb; ++i) r[i] = rhs[bulk_[i]];
   for (int j = 0; j < nt; ++j) r[nb + j] = rhs[face_[j]];
@@ -433,13 +483,16 @@ void ImplicitIntegrator::step() {
   const auto& c = block_.contact();
   while (true) {
     const double h = h_, d = trbdf2::d_over_h * h;
-    Stage s0{q_, v_, a_, {}, fz_}, sg{q_, v_, a_, {}, fz_}, s1{q_, v_, a_, {}, fz_};
-    bool ok = solveStage(d, q_ + d * v_, v_ + d * a_, t_ + trbdf2::gamma * h, sg);
+    const Stage s0{q_, v_, a_, {}, fz_, Kq_, Kv_, Cv_};
+    Stage sg = s0, s1 = s0;
+    bool ok = solveStage(d, q_ + d * v_, v_ + d * a_, Kq_ + d * Kv_, t_ + trbdf2::gamma * h, sg);
     if (ok) {
       s1.v = sg.v;
+      s1.Kv = sg.Kv;
+      s1.Cv = sg.Cv;
       s1.fz = sg.fz;
       ok = solveStage(d, trbdf2::a * sg.q + trbdf2::b * q_, trbdf2::a * sg.v + trbdf2::b * v_,
-                      t_ + h, s1);
+                      trbdf2::a * sg.Kq + trbdf2::b * Kq_, t_ + h, s1);
     }
     const double err = ok ? errorNorm(h, d, s0, sg, s1) : INFINITY;
     if (!ok || err > 1.0) {
@@ -484,7 +537,7 @@ void ImplicitIntegrator::step() {
     e_.plate_work += r * 0.5 * (FT_ + FT1) * dU;
     e_.pressure_work += r * block_.pressureForce().dot(s1.q - q_);
     // Trapezoid rule; the powers at t_n are the ones computed at the end of the last step.
-    const double visc1 = s1.v.dot(sym(C_, s1.v)), fric1 = frictionPower(s1.v, s1.fz);
+    const double visc1 = s1.v.dot(s1.Cv), fric1 = frictionPower(s1.v, s1.fz);
     e_.viscous += r * 0.5 * h * (visc_power_ + visc1);
     e_.friction += r * 0.5 * h * (fric_power_ + fric1);
     visc_power_ = visc1;
@@ -499,6 +552,9 @@ void ImplicitIntegrator::step() {
     }
     q_ = s1.q;
     v_ = s1.v;
+    Kq_ = s1.Kq;
+    Kv_ = s1.Kv;
+    Cv_ = s1.Cv;
     // Contact switches: open where the substrate would pull, close on return to z = 0.
     bool switched = false;
     std::vector<int> landed;
@@ -510,8 +566,14 @@ void ImplicitIntegrator::step() {
         // the next stage would grow without bound as d shrinks.
         open_[i] = 0;
         switched = true;
-        q_[3 * n + 2] = 0;
-        v_[3 * n + 2] = 0;  // an inelastic landing
+        const int k = 3 * n + 2;
+        for (fem::SparseMatrix::InnerIterator it(K_, k); it; ++it) {
+          Kq_[it.row()] -= it.value() * q_[k];
+          Kv_[it.row()] -= it.value() * v_[k];
+        }
+        for (fem::SparseMatrix::InnerIterator it(C_, k); it; ++it) Cv_[it.row()] -= it.value() * v_[k];
+        q_[k] = 0;
+        v_[k] = 0;  // an inelastic landing
         landed.push_back(3 * n + 2);
       }
       if (open_[i] || fz_[i] < 0) fz_[i] = 0;

@@ -22,6 +22,9 @@ void ImplicitIntegrator::save(StateArchive& ar) const {
   ar.put("implicit.q", q_);
   ar.put("implicit.v", v_);
   ar.put("implicit.a", a_);
+  ar.put("implicit.Kq", Kq_);
+  ar.put("implicit.Kv", Kv_);
+  ar.put("implicit.Cv", Cv_);
   ar.put("implicit.fz", fz_);
   ar.putMatrix("implicit.ft", ft_);
   ar.put("implicit.open", std::vector<double>(open_.begin(), open_.end()));
@@ -62,6 +65,9 @@ void ImplicitIntegrator::load(const StateArchive& ar) {
   q_ = ar.vector("implicit.q", q_.size());
   v_ = ar.vector("implicit.v", v_.size());
   a_ = ar.vector("implicit.a", a_.size());
+  Kq_ = ar.vector("implicit.Kq", q_.size());
+  Kv_ = ar.vector("implicit.Kv", q_.size());
+  Cv_ = ar.vector("implicit.Cv", q_.size());
   fz_ = ar.vector("implicit.fz", fz_.size());
   ar.getMatrix("implicit.ft", ft_);
   const auto& open = ar.array("implicit.open");

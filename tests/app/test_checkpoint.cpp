@@ -6,6 +6,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <thread>
 
 #include "cli_fixture.hpp"
@@ -23,16 +25,31 @@ double summary(const fs::path& f, const char* name) {
   return std::get<double>(groove::readAttribute(f.string(), "/summary", name));
 }
 
-// Starts `groove ARGS` in dir without waiting; returns its pid.
+// Starts `groove ARGS` in dir without waiting (its stderr in dir/spawn.log); returns its pid.
 pid_t spawn(const fs::path& dir, const std::string& args) {
   const std::string cmd =
-      "cd '" + dir.string() + "' && exec '" GROOVE_BINARY "' " + args + " >/dev/null 2>&1";
+      "cd '" + dir.string() + "' && exec '" GROOVE_BINARY "' " + args + " >/dev/null 2>spawn.log";
   const pid_t pid = fork();
   if (pid == 0) {
     execl("/bin/sh", "sh", "-c", cmd.c_str(), (char*)nullptr);
     _exit(127);
   }
   return pid;
+}
+
+// Returns once the spawned run steps (it has named its integrator on stderr; its
+// signal handlers follow within microseconds) and then `ms` more milliseconds: a
+// signal sent at a fixed time after the start raced the meshing and relaxation
+// (which a signal still ends) on a loaded machine, and the end of a fast run.
+void waitUntilStepping(const fs::path& dir, int ms) {
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
+    std::ifstream log(dir / "spawn.log");
+    const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+    if (text.find("TR-BDF2") != std::string::npos || text.find("explicit dt") != std::string::npos) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(ms));
 }
 
 // The steps a checkpoint holds; every time it exists it must be a complete one.
@@ -104,7 +121,7 @@ TEST_F(Cli, SigtermWritesACheckpointAndStops) {
   ASSERT_EQ(ref.status, 0) << ref.err;
   const pid_t pid = spawn(dir_, kBase + " --checkpoint-every 0 --out run.h5");
   ASSERT_GT(pid, 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+  waitUntilStepping(dir_, 150);  // the run steps for about a second
   kill(pid, SIGTERM);
   int status = 0;
   waitpid(pid, &status, 0);
@@ -122,7 +139,7 @@ TEST_F(Cli, SigtermWritesACheckpointAndStops) {
 
 TEST_F(Cli, ResumeRefusesAnotherRunsInputs) {
   const pid_t pid = spawn(dir_, kBase + " --checkpoint-every 0 --out run.h5");
-  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  waitUntilStepping(dir_, 150);
   kill(pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);
@@ -173,7 +190,7 @@ TEST_F(Cli, ExplicitRunResumesExactly) {
   const std::string ex = "simulate --integrator explicit --phi 0 --dx 0.25 --max-steps 40000 --checkpoint-every 0";
   ASSERT_EQ(run(ex + " --out ref.h5").status, 0);
   const pid_t pid = spawn(dir_, ex + " --out run.h5");
-  std::this_thread::sleep_for(std::chrono::milliseconds(900));  // 40,000 steps take a few seconds
+  waitUntilStepping(dir_, 300);  // 40,000 steps take a few seconds
   kill(pid, SIGTERM);
   int status = 0;
   waitpid(pid, &status, 0);

@@ -95,10 +95,13 @@ class ImplicitIntegrator : public Integrator {
   struct Stage {
     Eigen::VectorXd q, v, a, f_sub;  // f_sub: substrate/plate reaction forces on known dofs
     Eigen::VectorXd fz;              // normal contact force per contact node (implicit)
+    Eigen::VectorXd Kq, Kv, Cv;      // K q, K v, C v: carried from stage to stage
   };
   Factor& factor(double d);
-  bool solveStage(double d, const Eigen::VectorXd& qbase, const Eigen::VectorXd& vbase, double ts,
-                  Stage& out);
+  /// out.v (with out.Kv, out.Cv) is the guess; Kqbase = K qbase.
+  bool solveStage(double d, const Eigen::VectorXd& qbase, const Eigen::VectorXd& vbase,
+                  const Eigen::VectorXd& Kqbase, double ts, Stage& out);
+  void products(const Eigen::VectorXd& x, Eigen::VectorXd& Kx, Eigen::VectorXd& Cx) const;
   void reactions(Stage& s) const;  // s.f_sub from s.q, s.v, s.a
   double errorNorm(double h, double d, const Stage& s0, const Stage& sg, const Stage& s1);
   double quantize(double h) const;
@@ -124,6 +127,10 @@ class ImplicitIntegrator : public Integrator {
   StepController ctl_;
   double t_ = 0, h_ = 0, h_last_ = 0, h_ref_ = 0;
   Eigen::VectorXd q_, v_, a_, fz_;
+  // K q_, K v_, C v_, updated with each step from the stages' products (two sparse
+  // products a step instead of six); saved in checkpoints, so a resume is exact.
+  Eigen::VectorXd Kq_, Kv_, Cv_;
+  bool same_pattern_ = false;  // K and C share their sparsity pattern (one pass for both)
   Eigen::MatrixX2d ft_;
   double FT_ = 0;
   Energies e_;
