@@ -48,9 +48,13 @@ void symv(const Eigen::MatrixXd& A, const Eigen::VectorXd& x, Eigen::VectorXd& y
 
 
 void DenseLU::compute(const Eigen::MatrixXd& A) {
-  singleThreadedBlas();
   lu_ = A.cast<float>();
-  const int n = int(A.rows());
+  factorize();
+}
+
+void DenseLU::factorize() {
+  singleThreadedBlas();
+  const int n = int(lu_.rows());
   piv_.assign(n, 0);
   int info = 0;
   FlushDenormals ftz;

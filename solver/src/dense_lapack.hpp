@@ -47,6 +47,9 @@ struct FlushDenormals {};  // elsewhere only slower, not different in what it co
 class DenseLU {
  public:
   void compute(const Eigen::MatrixXd& A);
+  /// Or: assemble the matrix into this storage (float), then factorize().
+  Eigen::MatrixXf& matrix() { return lu_; }
+  void factorize();
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
 
  private:

@@ -4,6 +4,7 @@
 // and restores which ones exist).
 #include <Eigen/Dense>
 #include <string>
+#include <vector>
 
 #include "groove/solver/implicit_integrator.hpp"
 #include "groove/solver/schur_factor.hpp"
@@ -19,7 +20,7 @@ struct ImplicitIntegrator::Factor {
   std::string open_key;
   Eigen::MatrixXd S;    // Schur complement on the face unknowns x (tangential; open z)
   Eigen::MatrixXd Gz;   // per contact node: d f_z = Gz x - g_z (zero rows for open nodes)
-  Eigen::MatrixXd Gzt;  // the Gz row of each unknown's node (zero for open z)
+  std::vector<int> gz_row;  // per unknown: its node's row of Gz (-1 for the z of an open node)
   detail::DenseLU lu;   // of S - d J at the last Newton iterate
   bool lu_valid = false;
   long used = 0;

@@ -198,9 +198,9 @@ ImplicitIntegrator::Factor& ImplicitIntegrator::factor(double d) {
     f->Gz = Eigen::MatrixXd::Zero(nn, nx);
     for (int i = 0; i < nn; ++i)
       if (!open_[i]) f->Gz.row(i) = Sf(zface_[i], xface_);
-    f->Gzt = Eigen::MatrixXd::Zero(nx, nx);
+    f->gz_row.assign(nx, -1);
     for (int a = 0; a < nx; ++a)
-      if (xface_[a] != zface_[face_node_[xface_[a]]]) f->Gzt.row(a) = f->Gz.row(face_node_[xface_[a]]);
+      if (xface_[a] != zface_[face_node_[xface_[a]]]) f->gz_row[a] = face_node_[xface_[a]];
     f->open_key = open_key_;
     f->lu_valid = false;
   }
@@ -221,14 +221,23 @@ void ImplicitIntegrator::products(const Eigen::VectorXd& x, Eigen::VectorXd& Kx,
   Kx.resize(n);
   Cx.resize(n);
   for (int j = 0; j < n; ++j) {
-    double sk = 0, sc = 0;
-    for (int p = outer[j]; p < outer[j + 1]; ++p) {
-      const double xi = x[inner[p]];
-      sk += kv[p] * xi;
-      sc += cv[p] * xi;
+    // Two partial sums each: one chain of dependent additions was the bottleneck.
+    double sk0 = 0, sk1 = 0, sc0 = 0, sc1 = 0;
+    int p = outer[j];
+    for (; p + 1 < outer[j + 1]; p += 2) {
+      const double x0 = x[inner[p]], x1 = x[inner[p + 1]];
+      sk0 += kv[p] * x0;
+      sc0 += cv[p] * x0;
+      sk1 += kv[p + 1] * x1;
+      sc1 += cv[p + 1] * x1;
     }
-    Kx[j] = sk;
-    Cx[j] = sc;
+    if (p < outer[j + 1]) {
+      const double x0 = x[inner[p]];
+      sk0 += kv[p] * x0;
+      sc0 += cv[p] * x0;
+    }
+    Kx[j] = sk0 + sk1;
+    Cx[j] = sc0 + sc1;
   }
 }
 
@@ -324,19 +333,32 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
     }
     return H.squaredNorm();
   };
-  auto jacobian = [&](const Linearization& lin, Eigen::MatrixXd& J) {
-    J = F.S;
-    J.noalias() -= lin.w.asDiagonal() * F.Gzt;
+  // Assembled straight into the LU's single-precision storage, in one pass over S.
+  auto jacobian = [&](const Linearization& lin, Eigen::MatrixXf& J) {
+    J.resize(nx, nx);
+    for (int b = 0; b < nx; ++b) {
+      const double* Sb = F.S.col(b).data();
+      const double* Gb = F.Gz.col(b).data();
+      float* Jb = J.col(b).data();
+      for (int a = 0; a < nx; ++a) {
+        const int g = F.gz_row[a];
+        Jb[a] = float(g < 0 ? Sb[a] : Sb[a] - lin.w[a] * Gb[g]);
+      }
+    }
     for (int i = 0; i < nn; ++i)
       for (int k = 0; k < 2; ++k) {
         const int a = tslot[2 * i + k];
         if (a < 0) continue;
-        for (int l = 0; l < 2; ++l)
-          if (tslot[2 * i + l] >= 0) J(a, tslot[2 * i + l]) -= d * lin.J[i](k, l);
+        for (int l = 0; l < 2; ++l) {
+          const int b = tslot[2 * i + l];
+          if (b < 0) continue;
+          const int g = F.gz_row[a];
+          const double Jab = (g < 0 ? F.S(a, b) : F.S(a, b) - lin.w[a] * F.Gz(g, b)) - d * lin.J[i](k, l);
+          J(a, b) = float(Jab);
+        }
       }
   };
   Eigen::VectorXd H, Ht, vt;
-  Eigen::MatrixXd J;
   Linearization lin, lint;
   const double V = block_.loading().V;
   {
@@ -353,8 +375,8 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
       ++stats_.newton_iterations;
       if (!F.lu_valid) {
         const double t0 = now();
-        jacobian(lin, J);
-        F.lu.compute(J);
+        jacobian(lin, F.lu.matrix());
+        F.lu.factorize();
         stats_.t_lu += now() - t0;
         F.lu_valid = true;
         fresh = true;
