@@ -23,10 +23,8 @@ void ImplicitOptions::validate() const {
 
 
 namespace {
-// K and C are symmetric, so K x = K^T x, and the transposed product reads each row
-// of the column-major storage in one pass: a gather with one store per row, where
-// K x itself scatters a store per entry (measured: a third of the time in sparse
-// products).
+// K x for a symmetric K as K^T x: a gather along each stored column with one store
+// per row, where the column-major K x scatters a store per entry.
 Eigen::VectorXd sym(const fem::SparseMatrix& A, const Eigen::VectorXd& x) {
   return A.transpose() * x;
 }
@@ -432,10 +430,10 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
 }
 
 void ImplicitIntegrator::reactions(Stage& s) const {
-  // On the known dofs: the substrate / plate / symmetry force M a - (f_p - K q - C v)
-  // (K, C symmetric: a row is a column); zero elsewhere, where it balances. Only the
-  // accepted step's end needs it, and only on the plate and the contact (the
-  // symmetry face's reactions are not used).
+  // On the known dofs: the substrate / plate force M a - (f_p - K q - C v), from the
+  // stage's carried products; zero elsewhere, where it balances. Only the accepted
+  // step's end needs it, and only on the plate and the contact (mask 2, the symmetry
+  // face's reactions, are not used).
   s.f_sub = Eigen::VectorXd::Zero(q_.size());
   const Eigen::VectorXd& fp = block_.pressureForce();
   const auto& mask = block_.constraintMask();
