@@ -220,20 +220,22 @@ void SchurFactor::setSinglePrecision(bool single) {
   m.xf.assign(x, x + static_cast<const int*>(m.L->px)[m.L->nsuper]);
 }
 
-void SchurFactor::forwardLeading(Eigen::VectorXd& x) const {
-  if (!single_) return forward(Supernodes<double>(impl_->L, static_cast<const double*>(impl_->L->x)), nb_, x.data());
+// One sweep (forward or back) in the factor's precision.
+template <class Sweep>
+void SchurFactor::sweep(Eigen::VectorXd& x, Sweep&& run) const {
+  if (!single_) return run(Supernodes<double>(impl_->L, static_cast<const double*>(impl_->L->x)), x.data());
   Eigen::VectorXf xf = x.cast<float>();
   FlushDenormals ftz;
-  forward(Supernodes<float>(impl_->L, impl_->xf.data()), nb_, xf.data());
+  run(Supernodes<float>(impl_->L, impl_->xf.data()), xf.data());
   x = xf.cast<double>();
 }
 
+void SchurFactor::forwardLeading(Eigen::VectorXd& x) const {
+  sweep(x, [&](const auto& sn, auto* v) { forward(sn, nb_, v); });
+}
+
 void SchurFactor::backLeading(Eigen::VectorXd& x) const {
-  if (!single_) return back(Supernodes<double>(impl_->L, static_cast<const double*>(impl_->L->x)), nb_, x.data());
-  Eigen::VectorXf xf = x.cast<float>();
-  FlushDenormals ftz;
-  back(Supernodes<float>(impl_->L, impl_->xf.data()), nb_, xf.data());
-  x = xf.cast<double>();
+  sweep(x, [&](const auto& sn, auto* v) { back(sn, nb_, v); });
 }
 
 Eigen::VectorXd SchurFactor::condense(const Eigen::VectorXd& r, Eigen::VectorXd& y) const {

@@ -183,17 +183,28 @@ TEST(ExplicitIntegrator, StableStepIsReportedAndTooLargeAStepDiverges) {
   std::filesystem::remove(path);
 }
 
+// A short block (L = 1, dx = H/4) relaxed, and a run to its first bulk slip.
+struct CoarseCycle {
+  BlockModel block = makeBlock(1.0, 0.0, 0.0, 1, 0.25);
+  RelaxationResult relaxed = relax(block);
+  StickSlipOptions analysis;
+  SimulationOptions run;
+  CoarseCycle() {
+    analysis.v_rapid = 5 * block.loading().V;
+    run.cycles = 1;
+    run.u_max = 0.02;
+  }
+};
+
 // The implicit TR-BDF2 integrator and the explicit reference on the same short
 // block (L = 1, dx = H/4): the first bulk slip's mu_peak within 0.5%, and the
 // implicit energy balance closes too.
 TEST(ImplicitIntegrator, AgreesWithTheExplicitReferenceOnACoarseCycle) {
-  const BlockModel b = makeBlock(1.0, 0.0, 0.0, 1, 0.25);
-  const RelaxationResult r = relax(b);
-  StickSlipOptions so;
-  so.v_rapid = 5 * b.loading().V;
-  SimulationOptions opt;
-  opt.cycles = 1;
-  opt.u_max = 0.02;
+  const CoarseCycle c;
+  const BlockModel& b = c.block;
+  const RelaxationResult& r = c.relaxed;
+  const StickSlipOptions& so = c.analysis;
+  const SimulationOptions& opt = c.run;
   ExplicitIntegrator ex(b, r, ExplicitOptions{});
   StickSlipAnalysis ae(so);
   runStickSlip(b, ex, opt, ae, nullptr);
@@ -211,13 +222,11 @@ TEST(ImplicitIntegrator, AgreesWithTheExplicitReferenceOnACoarseCycle) {
 // each stage solves for a correction to its guess, so the cycle's mu_M peak must
 // agree far inside the local-error tolerance (1e-3): within a tenth of it.
 TEST(ImplicitIntegrator, SinglePrecisionSolvesAgreeWithDoubleOnACoarseCycle) {
-  const BlockModel b = makeBlock(1.0, 0.0, 0.0, 1, 0.25);
-  const RelaxationResult r = relax(b);
-  StickSlipOptions so;
-  so.v_rapid = 5 * b.loading().V;
-  SimulationOptions opt;
-  opt.cycles = 1;
-  opt.u_max = 0.02;
+  const CoarseCycle c;
+  const BlockModel& b = c.block;
+  const RelaxationResult& r = c.relaxed;
+  const StickSlipOptions& so = c.analysis;
+  const SimulationOptions& opt = c.run;
   double peak[2], U[2];
   for (int single = 0; single < 2; ++single) {
     ImplicitOptions io;

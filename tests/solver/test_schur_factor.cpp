@@ -29,17 +29,21 @@ Eigen::SparseMatrix<double> gridMatrix(int n1, int n2, int n3) {
   A.setFromTriplets(t.begin(), t.end());
   return A;
 }
-}  // namespace
-
-TEST(SchurFactor, MatchesDenseSchurComplementAndSolves) {
-  // The bottom layer k = 0 is the trailing block, as the contact face is.
+// A 9 x 7 x 6 grid whose bottom layer k = 0 is the trailing block, as the contact
+// face is: grid index a -> (a + nt) mod n puts that layer last.
+Eigen::SparseMatrix<double> faceLastGrid() {
   const int n1 = 9, n2 = 7, n3 = 6, nt = n1 * n2, n = n1 * n2 * n3, nb = n - nt;
-  // Reorder so that the face comes last: grid index a -> (a + nt) mod n.
-  const Eigen::SparseMatrix<double> G = gridMatrix(n1, n2, n3);
   Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> P(n);
   for (int a = 0; a < n; ++a) P.indices()[a] = (a + nb) % n;
   Eigen::SparseMatrix<double> A;
-  A = G.twistedBy(P);
+  A = gridMatrix(n1, n2, n3).twistedBy(P);
+  return A;
+}
+}  // namespace
+
+TEST(SchurFactor, MatchesDenseSchurComplementAndSolves) {
+  const int nt = 9 * 7, n = 9 * 7 * 6, nb = n - nt;
+  const Eigen::SparseMatrix<double> A = faceLastGrid();
   const Eigen::MatrixXd D(A);
   const Eigen::MatrixXd Abb = D.topLeftCorner(nb, nb), Abt = D.topRightCorner(nb, nt);
   const Eigen::MatrixXd S_ref = D.bottomRightCorner(nt, nt) - Abt.transpose() * Abb.llt().solve(Abt);
@@ -74,12 +78,8 @@ TEST(SchurFactor, MatchesDenseSchurComplementAndSolves) {
 // float-sized relative to the correction x - x_g, not to x: the stages' right-hand
 // sides are residuals at a guess, so the solves cost half and lose nothing.
 TEST(SchurFactor, SinglePrecisionSolvesAreAccurateForCorrections) {
-  const int n1 = 9, n2 = 7, n3 = 6, nt = n1 * n2, n = n1 * n2 * n3, nb = n - nt;
-  const Eigen::SparseMatrix<double> G = gridMatrix(n1, n2, n3);
-  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> P(n);
-  for (int a = 0; a < n; ++a) P.indices()[a] = (a + nb) % n;
-  Eigen::SparseMatrix<double> A;
-  A = G.twistedBy(P);
+  const int nt = 9 * 7, n = 9 * 7 * 6, nb = n - nt;
+  const Eigen::SparseMatrix<double> A = faceLastGrid();
   SchurFactor sd, sf;
   sf.setSinglePrecision(true);
   ASSERT_TRUE(sd.compute(A, nb));

@@ -46,6 +46,8 @@ class SchurFactor {
   struct Impl;
   void forwardLeading(Eigen::VectorXd& x) const;  // in the factor's order
   void backLeading(Eigen::VectorXd& x) const;
+  template <class Sweep>
+  void sweep(Eigen::VectorXd& x, Sweep&& run) const;
   Impl* impl_;
   int nb_ = 0, n_ = 0;
   bool single_ = false;
