@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "groove/geometry/generator.hpp"
+#include "groove/geometry/parameter.hpp"
 #include "groove/solver/block.hpp"
 #include "groove/solver/schur_factor.hpp"
 
@@ -61,7 +62,14 @@ int main(int argc, char** argv) {
     MeshOptions mo;
     mo.dx = 1.0 / div;
     mo.half = true;
-    const BlockModel b(generateMesh(g, mo), g, Material{}, Friction{}, Loading{});
+    Mesh mesh;
+    try {
+      mesh = generateMesh(g, mo);
+    } catch (const ParameterError& e) {  // e.g. H/8: the default design's pillars need dx <= H/12
+      std::fprintf(stderr, "H/dx = %d: %s\n", div, e.what());
+      return 2;
+    }
+    const BlockModel b(std::move(mesh), g, Material{}, Friction{}, Loading{});
     const auto& mat = b.bulk().material();
     const double d = 0.05 * mat.etaT() / mat.E1();
     const int n = b.numDofs();
