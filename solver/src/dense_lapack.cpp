@@ -46,7 +46,6 @@ void symv(const Eigen::MatrixXd& A, const Eigen::VectorXd& x, Eigen::VectorXd& y
   dsymv_("L", &n, &alpha, A.data(), &n, x.data(), &one, &beta, y.data(), &one, 1);
 }
 
-
 void DenseLU::compute(const Eigen::MatrixXd& A) {
   lu_ = A.cast<float>();
   factorize();
