@@ -1,6 +1,5 @@
 #include "groove/solver/implicit_integrator.hpp"
 
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -23,11 +22,6 @@ void ImplicitOptions::validate() const {
 
 
 namespace {
-// K x for a symmetric K as K^T x: a gather along each stored column with one store
-// per row, where the column-major K x scatters a store per entry.
-Eigen::VectorXd sym(const fem::SparseMatrix& A, const Eigen::VectorXd& x) {
-  return A.transpose() * x;
-}
 double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
@@ -69,9 +63,7 @@ ImplicitIntegrator::ImplicitIntegrator(const BlockModel& block, const Relaxation
   C_ = block.bulk().viscosity();
   K_.makeCompressed();
   C_.makeCompressed();
-  same_pattern_ = K_.nonZeros() == C_.nonZeros() &&
-                  std::equal(K_.outerIndexPtr(), K_.outerIndexPtr() + K_.outerSize() + 1, C_.outerIndexPtr()) &&
-                  std::equal(K_.innerIndexPtr(), K_.innerIndexPtr() + K_.nonZeros(), C_.innerIndexPtr());
+  same_pattern_ = detail::samePattern(K_, C_);
   M_ = block.mass();
   open_.assign(block.contact().nodes.size(), 0);
   for (std::size_t i = 0; i < open_.size(); ++i) open_[i] = relaxed.state[i] == 'o';
@@ -81,7 +73,7 @@ ImplicitIntegrator::ImplicitIntegrator(const BlockModel& block, const Relaxation
   q_ = relaxed.u;
   v_ = Eigen::VectorXd::Zero(ndof);
   a_ = v_;
-  Kq_ = sym(K_, q_);
+  Kq_ = detail::symmetricProduct(K_, q_);
   Kv_ = v_;
   Cv_ = v_;
   fz_ = relaxed.f_z;
@@ -207,36 +199,9 @@ ImplicitIntegrator::Factor& ImplicitIntegrator::factor(double d) {
 
 void ImplicitIntegrator::products(const Eigen::VectorXd& x, Eigen::VectorXd& Kx,
                                   Eigen::VectorXd& Cx) const {
-  if (!same_pattern_) {
-    Kx = sym(K_, x);
-    Cx = sym(C_, x);
-    return;
-  }
-  // Both in one pass over the shared pattern (symmetric: column j is row j).
-  const int n = int(K_.outerSize());
-  const int *outer = K_.outerIndexPtr(), *inner = K_.innerIndexPtr();
-  const double *kv = K_.valuePtr(), *cv = C_.valuePtr();
-  Kx.resize(n);
-  Cx.resize(n);
-  for (int j = 0; j < n; ++j) {
-    // Two partial sums each: one chain of dependent additions was the bottleneck.
-    double sk0 = 0, sk1 = 0, sc0 = 0, sc1 = 0;
-    int p = outer[j];
-    for (; p + 1 < outer[j + 1]; p += 2) {
-      const double x0 = x[inner[p]], x1 = x[inner[p + 1]];
-      sk0 += kv[p] * x0;
-      sc0 += cv[p] * x0;
-      sk1 += kv[p + 1] * x1;
-      sc1 += cv[p + 1] * x1;
-    }
-    if (p < outer[j + 1]) {
-      const double x0 = x[inner[p]];
-      sk0 += kv[p] * x0;
-      sc0 += cv[p] * x0;
-    }
-    Kx[j] = sk0 + sk1;
-    Cx[j] = sc0 + sc1;
-  }
+  if (same_pattern_) return detail::symmetricProducts(K_, C_, x, Kx, Cx);
+  Kx = detail::symmetricProduct(K_, x);
+  Cx = detail::symmetricProduct(C_, x);
 }
 
 bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,

@@ -8,6 +8,7 @@
 
 #include "groove/solver/schur_factor.hpp"
 #include "../../solver/src/dense_lapack.hpp"  // private to the solver: the chord LU
+#include "../../solver/src/sparse_util.hpp"   // and its sparse products
 
 using groove::detail::SchurFactor;
 
@@ -134,4 +135,23 @@ TEST(DenseLU, FloatLUConvergesChordStepsToTheDoubleSolution) {
   EXPECT_GT((x - x_ref).norm(), 1e-12 * x_ref.norm());  // it is float
   for (int it = 0; it < 4; ++it) x -= lu.solve(J * x - b);
   EXPECT_LT((x - x_ref).norm(), 1e-14 * x_ref.norm());
+}
+
+// The integrator's fused products with K and C (one pass over their shared pattern)
+// against Eigen's own products, and the pattern check that guards them.
+TEST(SparseUtil, FusedSymmetricProductsMatchEigen) {
+  const Eigen::SparseMatrix<double> A = faceLastGrid();
+  Eigen::SparseMatrix<double> B = A;
+  for (int k = 0; k < B.nonZeros(); ++k) B.valuePtr()[k] *= 0.3 + 0.01 * (k % 5 == 0);
+  B = Eigen::SparseMatrix<double>(B.selfadjointView<Eigen::Lower>());  // symmetric again
+  B.makeCompressed();
+  ASSERT_TRUE(groove::detail::samePattern(A, B));
+  const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(A.rows(), -2.0, 1.0).array().sin();
+  Eigen::VectorXd Ax, Bx;
+  groove::detail::symmetricProducts(A, B, x, Ax, Bx);
+  EXPECT_LT((Ax - A * x).norm(), 1e-14 * (A * x).norm());
+  EXPECT_LT((Bx - B * x).norm(), 1e-14 * (B * x).norm());
+  EXPECT_LT((groove::detail::symmetricProduct(A, x) - A * x).norm(), 1e-14 * (A * x).norm());
+  const Eigen::SparseMatrix<double> G = gridMatrix(4, 4, 3);
+  EXPECT_FALSE(groove::detail::samePattern(A, G));
 }
