@@ -406,16 +406,15 @@ void ImplicitIntegrator::reactions(Stage& s) const {
     if (mask[k] != 2) s.f_sub[k] = M_[k] * s.a[k] - fp[k] + s.Kq[k] + s.Cv[k];
 }
 
-double ImplicitIntegrator::errorNorm(double h, double d, const Stage& s0, const Stage& sg,
-                                     const Stage& s1) {
+double ImplicitIntegrator::errorNorm(double h, double d, const Stage& sg, const Stage& s1) {
   Factor& F = factor(d);
   const int ndof = block_.numDofs(), nb = int(bulk_.size()), nt = int(face_.size());
   const int nx = int(xface_.size());
   Eigen::VectorXd rq(ndof), rv(ndof), Krq(ndof);
   for (int i = 0; i < ndof; ++i) {
-    rq[i] = trbdf2::errorFromSlopes(h, s0.v[i], sg.v[i], s1.v[i]);
-    rv[i] = trbdf2::errorFromSlopes(h, s0.a[i], sg.a[i], s1.a[i]);
-    Krq[i] = trbdf2::errorFromSlopes(h, s0.Kv[i], sg.Kv[i], s1.Kv[i]);  // K rq: it is linear
+    rq[i] = trbdf2::errorFromSlopes(h, v_[i], sg.v[i], s1.v[i]);
+    rv[i] = trbdf2::errorFromSlopes(h, a_[i], sg.a[i], s1.a[i]);
+    Krq[i] = trbdf2::errorFromSlopes(h, Kv_[i], sg.Kv[i], s1.Kv[i]);  // K rq: it is linear
   }
   for (int k : known_) {
     if (rq[k] != 0.0)
@@ -468,18 +467,21 @@ void ImplicitIntegrator::step() {
   const auto& c = block_.contact();
   while (true) {
     const double h = h_, d = trbdf2::d_over_h * h;
-    const Stage s0{q_, v_, a_, {}, fz_, Kq_, Kv_, Cv_};
-    Stage sg = s0, s1 = s0;
+    // Each stage's guess is the last velocity (with its products); the state at t_n
+    // stays in the members until the step is accepted.
+    Stage sg, s1;
+    sg.v = v_;
+    sg.Kv = Kv_;
+    sg.Cv = Cv_;
     bool ok = solveStage(d, q_ + d * v_, v_ + d * a_, Kq_ + d * Kv_, t_ + trbdf2::gamma * h, sg);
     if (ok) {
       s1.v = sg.v;
       s1.Kv = sg.Kv;
       s1.Cv = sg.Cv;
-      s1.fz = sg.fz;
       ok = solveStage(d, trbdf2::a * sg.q + trbdf2::b * q_, trbdf2::a * sg.v + trbdf2::b * v_,
                       trbdf2::a * sg.Kq + trbdf2::b * Kq_, t_ + h, s1);
     }
-    const double err = ok ? errorNorm(h, d, s0, sg, s1) : INFINITY;
+    const double err = ok ? errorNorm(h, d, sg, s1) : INFINITY;
     if (!ok || err > 1.0) {
       ++stats_.rejected;
       h_ = quantize(ctl_.reject(h, err));

@@ -223,17 +223,13 @@ TEST(ImplicitIntegrator, AgreesWithTheExplicitReferenceOnACoarseCycle) {
 // agree far inside the local-error tolerance (1e-3): within a tenth of it.
 TEST(ImplicitIntegrator, SinglePrecisionSolvesAgreeWithDoubleOnACoarseCycle) {
   const CoarseCycle c;
-  const BlockModel& b = c.block;
-  const RelaxationResult& r = c.relaxed;
-  const StickSlipOptions& so = c.analysis;
-  const SimulationOptions& opt = c.run;
   double peak[2], U[2];
   for (int single = 0; single < 2; ++single) {
     ImplicitOptions io;
     io.single_solves = single == 1;
-    ImplicitIntegrator im(b, r, io);
-    StickSlipAnalysis a(so);
-    const SimulationResult res = runStickSlip(b, im, opt, a, nullptr);
+    ImplicitIntegrator im(c.block, c.relaxed, io);
+    StickSlipAnalysis a(c.analysis);
+    const SimulationResult res = runStickSlip(c.block, im, c.run, a, nullptr);
     ASSERT_EQ(a.cycles(), 1) << res.stop_reason;
     peak[single] = a.events()[0].mu_peak;
     U[single] = a.events()[0].U;

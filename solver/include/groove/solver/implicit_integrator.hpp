@@ -103,7 +103,7 @@ class ImplicitIntegrator : public Integrator {
                   const Eigen::VectorXd& Kqbase, double ts, Stage& out);
   void products(const Eigen::VectorXd& x, Eigen::VectorXd& Kx, Eigen::VectorXd& Cx) const;
   void reactions(Stage& s) const;  // s.f_sub from s.q, s.v, s.a
-  double errorNorm(double h, double d, const Stage& s0, const Stage& sg, const Stage& s1);
+  double errorNorm(double h, double d, const Stage& sg, const Stage& s1);  // s0: the members
   double quantize(double h) const;
   void setupFace();  // bulk and face dofs (fixed for the run)
   void classify();   // known dofs and face unknowns from the open/closed contact nodes
