@@ -143,7 +143,7 @@ class SimulateCommand : public Command {
   AttributeMap resolve() override {
     if (!resolved_) {
       validateAll();
-      if (resume_state_) checkResume(parameterAttributes(*reg_));
+      if (resume_state_) checkResume(parameterAttributes(*reg_), resume_state_->parameters, ckpt_path_);
     }
     resolved_ = true;
     return parameterAttributes(*reg_);
@@ -151,8 +151,7 @@ class SimulateCommand : public Command {
 
   // A resume continues the same run: every input that changes what is computed
   // (the code version included) must be the checkpoint's.
-  void checkResume(const AttributeMap& now) const {
-    const AttributeMap& then = resume_state_->parameters;
+  static void checkResume(const AttributeMap& now, const AttributeMap& then, const std::string& path) {
     auto text = [](const Attribute& a) {
       return std::visit([](const auto& x) {
         std::ostringstream s;
@@ -165,7 +164,7 @@ class SimulateCommand : public Command {
       if (whereNotWhat(k)) continue;
       auto it = then.find(k);
       if (it == then.end() || it->second != v)
-        throw ParameterError("resume", "parameter 'resume': the checkpoint '" + ckpt_path_ + "' has " + k + " = " +
+        throw ParameterError("resume", "parameter 'resume': the checkpoint '" + path + "' has " + k + " = " +
                                            (it == then.end() ? std::string("(none)") : text(it->second)) +
                                            ", this run " + text(v) + " (resume with the inputs of the run)");
     }
@@ -223,16 +222,38 @@ class SimulateCommand : public Command {
     }
   }
 
-  // The second mesh of --error-estimate: the same run, nothing written.
-  std::pair<double, double> secondMesh(const GrooveDesign& g) const {
+  // The second mesh of --error-estimate: the same run, nothing written but its own
+  // checkpoint (the first's name + ".second"), so that an interrupted estimate resumes
+  // where it stopped; the first mesh's finished run waits in its checkpoint meanwhile.
+  std::string secondCheckpoint() const { return checkpoint_.empty() ? "" : checkpoint_ + ".second"; }
+  SimulationResult secondMesh(const GrooveDesign& g, double& mu, double& sc) const {
     const BlockModel block(generateMesh(g, second_), g, material_, friction_, loading_);
     const RelaxationResult relaxed = relax(block);
     std::unique_ptr<Integrator> in;
     if (integrator_ == "explicit") in = std::make_unique<ExplicitIntegrator>(block, relaxed, explicit_);
     else in = std::make_unique<ImplicitIntegrator>(block, relaxed, implicit_);
+    SimulationOptions opt = sim_;
+    opt.checkpoint_path = secondCheckpoint();
+    opt.checkpoint_at_end = false;
+    opt.snapshot_U.clear();
+    opt.snapshot_every = 0;
+    std::unique_ptr<StateArchive> state;
+    opt.resume = nullptr;
+    if (resume_state_ && !opt.checkpoint_path.empty() && std::filesystem::exists(opt.checkpoint_path)) {
+      state = std::make_unique<StateArchive>(StateArchive::read(opt.checkpoint_path, "resume"));
+      checkResume(parameterAttributes(*reg_), state->parameters, opt.checkpoint_path);
+      opt.resume = state.get();
+    }
     StickSlipAnalysis a(sim_.analysis);
-    runStickSlip(block, *in, sim_, a, nullptr, [](const Sample&, const StickSlipAnalysis&, long) {});
-    return {a.muM().value_or(NAN), a.Sc().value_or(NAN)};
+    SimulationResult res;
+    try {
+      res = runStickSlip(block, *in, opt, a, nullptr, [](const Sample&, const StickSlipAnalysis&, long) {});
+    } catch (const CheckpointError& e) {
+      throw ParameterError("resume", std::string("parameter 'resume': ") + e.what());
+    }
+    mu = a.muM().value_or(NAN);
+    sc = a.Sc().value_or(NAN);
+    return res;
   }
 
   int run() override {
@@ -305,6 +326,11 @@ class SimulateCommand : public Command {
     sim_.checkpoint_path = checkpoint_;
     sim_.checkpoint_parameters = parameterAttributes(*reg_);
     sim_.resume = resume_state_.get();
+    sim_.checkpoint_at_end = error_estimate_;
+    if (error_estimate_ && !resume_state_ && !checkpoint_.empty()) {  // a fresh run: no old second half
+      std::error_code ec;
+      std::filesystem::remove(secondCheckpoint(), ec);
+    }
     if (resume_state_) say("resuming from " + ckpt_path_);
     std::optional<SignalGuard> signals;
     if (!checkpoint_.empty()) {
@@ -326,10 +352,16 @@ class SimulateCommand : public Command {
     }
 
     // 4. The error estimate from the second mesh (Richardson with order p).
-    double mu_err = NAN, sc_err = NAN, mu2 = NAN, sc2 = NAN;
+    double mu_err = NAN, sc_err = NAN, mu2 = NAN, sc2 = NAN, wall2 = NAN;
     if (error_estimate_ && !res.diverged) {
       say("error estimate: the same run at dx = " + std::to_string(second_.dx));
-      std::tie(mu2, sc2) = secondMesh(g);
+      const SimulationResult res2 = secondMesh(g, mu2, sc2);
+      if (res2.interrupted) {
+        std::fprintf(stderr, "groove simulate: the error estimate's second mesh was %s; continue with "
+                     "--resume %s\n", res2.stop_reason.c_str(), checkpoint_.c_str());
+        return 128 + int(g_signal);
+      }
+      wall2 = res2.wall_s;
       const double rp = std::pow(error_ratio_, error_order_);
       // The error of this run's value: /(r^p - 1) when the second mesh is the
       // coarser, r^p/(r^p - 1) when it is the finer.
@@ -346,7 +378,8 @@ class SimulateCommand : public Command {
       j["mu_M_error"] = orNull(mu_err);
       j["S_c_error"] = orNull(sc_err);
       j["error_estimate"] = {{"dx", mesh_.dx}, {"dx_second", second_.dx}, {"mu_M_second", orNull(mu2)},
-                             {"S_c_second", orNull(sc2)}, {"order", error_order_}};
+                             {"S_c_second", orNull(sc2)}, {"order", error_order_},
+                             {"wall_s_second", orNull(wall2)}};
     }
     j["stop_reason"] = res.stop_reason;
     j["energy_warning"] = res.energy_warning;
@@ -427,6 +460,7 @@ class SimulateCommand : public Command {
     if (!checkpoint_.empty()) {  // the run file holds everything now
       std::error_code ec;
       std::filesystem::remove(checkpoint_, ec);
+      if (error_estimate_) std::filesystem::remove(secondCheckpoint(), ec);
     }
     if (json_) std::cout << j.dump(2) << "\n";
     else if (!quiet_) {

@@ -46,6 +46,7 @@ SimulationResult runStickSlip(const BlockModel& block, Integrator& in,
   double wall_before = 0;  // of the parts of the run before a resume
   std::string first_break;  // where the energy balance first broke energy_check_tol
   auto last_checkpoint = t0;
+  bool finished_before = false;  // resumed from a checkpoint written at the end
 
   // A checkpoint holds everything the loop below carries from one step to the next.
   auto checkpoint = [&] {
@@ -60,6 +61,8 @@ SimulationResult runStickSlip(const BlockModel& block, Integrator& in,
     a.put("loop.next_periodic", next_periodic);
     a.put("loop.wall_s", wall_before + std::chrono::duration<double>(clock::now() - t0).count());
     a.put("loop.first_break", first_break);
+    a.put("loop.done", (long long)res.finished);
+    a.put("loop.stop_reason", res.stop_reason);
     a.write(opt.checkpoint_path);
     ++res.checkpoints;
   };
@@ -77,6 +80,9 @@ SimulationResult runStickSlip(const BlockModel& block, Integrator& in,
       next_periodic = a.real("loop.next_periodic");
       wall_before = a.real("loop.wall_s");
       first_break = a.text("loop.first_break");
+      res.finished = a.integer("loop.done") != 0;
+      if (res.finished) res.stop_reason = a.text("loop.stop_reason");
+      finished_before = res.finished;
     } catch (const std::runtime_error& e) {
       throw CheckpointError(e.what());
     }
@@ -99,7 +105,7 @@ SimulationResult runStickSlip(const BlockModel& block, Integrator& in,
   };
   if (!opt.resume) snapshotsDue(last.U);
 
-  while (true) {
+  while (!res.finished) {
     in.step();
     const Sample s = in.observe();
     const bool event = analysis.add(s);
@@ -173,7 +179,11 @@ SimulationResult runStickSlip(const BlockModel& block, Integrator& in,
       }
     }
   }
-  if (run && last.t != in.t() && !res.interrupted) run->addSample(in.observe(), in.lastDt());
+  if (run && last.t != in.t() && !res.interrupted) {
+    last = in.observe();
+    run->addSample(last, in.lastDt());
+  }
+  if (res.finished && !finished_before && opt.checkpoint_at_end && !opt.checkpoint_path.empty()) checkpoint();
   res.t = in.t();
   res.energy_residual = in.energies().relativeResidual();
   // Judged at the end (early in a run the plate work is tiny and the ratio noisy);

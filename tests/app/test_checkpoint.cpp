@@ -52,6 +52,18 @@ void waitUntilStepping(const fs::path& dir, int ms) {
   std::this_thread::sleep_for(std::chrono::milliseconds(ms));
 }
 
+// Returns once the spawned run's stderr shows `text` and then `ms` more milliseconds.
+void waitFor(const fs::path& dir, const std::string& text, int ms) {
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
+    std::ifstream log(dir / "spawn.log");
+    const std::string got((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+    if (got.find(text) != std::string::npos) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(ms));
+}
+
 // The steps a checkpoint holds; every time it exists it must be a complete one.
 long checkpointSteps(const fs::path& f) {
   if (!fs::exists(f)) return -1;
@@ -196,6 +208,36 @@ TEST_F(Cli, ExplicitRunResumesExactly) {
   waitpid(pid, &status, 0);
   ASSERT_EQ(WEXITSTATUS(status), 128 + SIGTERM) << "the run finished before SIGTERM came";
   ASSERT_EQ(run(ex + " --resume run.h5").status, 0);
+  EXPECT_EQ(groove::readDataset((dir_ / "ref.h5").string(), "/timeseries/FT_FN"),
+            groove::readDataset((dir_ / "run.h5").string(), "/timeseries/FT_FN"));
+}
+
+TEST_F(Cli, ErrorEstimateResumesItsSecondMesh) {
+  // dx 0.375: its coarser partner would be too coarse, so the second mesh is the finer
+  // dx 0.25, the longer run (about 1.5 s), which SIGTERM interrupts.
+  const std::string est = "simulate --phi 0 --dx 0.375 --cycles 3 --error-estimate --checkpoint-every 0";
+  const Result ref = run(est + " --out ref.h5");
+  ASSERT_EQ(ref.status, 0) << ref.err;
+  const pid_t pid = spawn(dir_, est + " --out run.h5");
+  waitFor(dir_, "error estimate: the same run", 300);
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_EQ(WEXITSTATUS(status), 128 + SIGTERM) << "the run finished before SIGTERM came";
+  EXPECT_FALSE(fs::exists(dir_ / "run.h5"));
+  const long first = checkpointSteps(dir_ / "run.h5.ckpt"), second = checkpointSteps(dir_ / "run.h5.ckpt.second");
+  EXPECT_GT(first, 0) << "the first mesh's finished run is kept";
+  ASSERT_GT(second, 0) << "the second mesh stopped with a checkpoint";
+
+  const Result resumed = run(est + " --resume run.h5");
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_FALSE(fs::exists(dir_ / "run.h5.ckpt"));
+  EXPECT_FALSE(fs::exists(dir_ / "run.h5.ckpt.second"));
+  for (const char* k : {"mu_M", "mu_M_second", "mu_M_error", "steps"})
+    EXPECT_TRUE(groove::readAttribute((dir_ / "ref.h5").string(), "/summary", k) ==
+                groove::readAttribute((dir_ / "run.h5").string(), "/summary", k)) << k;
+  EXPECT_TRUE(std::isfinite(summary(dir_ / "run.h5", "mu_M_second")));
   EXPECT_EQ(groove::readDataset((dir_ / "ref.h5").string(), "/timeseries/FT_FN"),
             groove::readDataset((dir_ / "run.h5").string(), "/timeseries/FT_FN"));
 }

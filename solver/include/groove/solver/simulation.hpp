@@ -38,6 +38,10 @@ struct SimulationOptions {
   AttributeMap checkpoint_parameters;   ///< stored in each checkpoint
   const volatile std::sig_atomic_t* stop_request = nullptr;
   const StateArchive* resume = nullptr; ///< continue from this checkpoint
+  /// Also write a checkpoint when the run finishes: a command with more to do after
+  /// it (--error-estimate's second mesh) resumes from there without redoing it; a
+  /// resume from that checkpoint takes no step and returns the finished run.
+  bool checkpoint_at_end = false;
 };
 
 struct SimulationResult {
