@@ -310,17 +310,26 @@ class SimulateCommand : public Command {
     StickSlipAnalysis analysis(sim_.analysis);
     auto last = std::chrono::steady_clock::now();
     const auto start = last;
+    long steps0 = -1;
+    double U0 = 0;
+    // On a terminal a status line redrawn every second; in a log (stderr not a
+    // terminal, --json or not) a line a minute, so a batch run shows where it is.
     auto progress = [&](const Sample& s, const StickSlipAnalysis& a, long steps) {
-      if (!tty || steps % 64) return;
+      if (quiet_ || steps % 64) return;
+      if (steps0 < 0) {  // rates from this process's part of the run (a resume starts late)
+        steps0 = steps;
+        U0 = s.U;
+      }
       const auto now = std::chrono::steady_clock::now();
-      if (now - last < std::chrono::seconds(1)) return;
+      if (now - last < std::chrono::seconds(tty ? 1 : 60)) return;
       last = now;
       const double el = std::chrono::duration<double>(now - start).count();
-      const double eta = sim_.u_max > 0 ? el * (sim_.u_max - s.U) / std::max(s.U, 1e-300) : -1;
+      const double eta = sim_.u_max > 0 ? el * (sim_.u_max - s.U) / std::max(s.U - U0, 1e-300) : -1;
       std::fprintf(stderr,
-                   "\r  U/L %.3e  cycles %d  mu_M %s  F_T/F_N %.4f  S~ %.3f  %.0f steps/s  ETA %s   ",
+                   tty ? "\r  U/L %.3e  cycles %d  mu_M %s  F_T/F_N %.4f  S~ %.3f  %.0f steps/s  ETA %s   "
+                       : "groove simulate: U/L %.3e, cycles %d, mu_M %s, F_T/F_N %.4f, S~ %.3f, %.0f steps/s, ETA %s\n",
                    s.U / g.L, a.cycles(), a.muM() ? std::to_string(*a.muM()).substr(0, 6).c_str() : "-",
-                   s.FT_FN, s.S_tilde, steps / el,
+                   s.FT_FN, s.S_tilde, (steps - steps0) / el,
                    eta >= 0 ? (std::to_string(int(eta)) + " s").c_str() : "-");
     };
     sim_.checkpoint_path = checkpoint_;
