@@ -14,6 +14,9 @@ void dgemv_(const char* trans, const int* m, const int* n, const double* alpha, 
 void dsymv_(const char* uplo, const int* n, const double* alpha, const double* a, const int* lda,
             const double* x, const int* incx, const double* beta, double* y, const int* incy,
             std::size_t uplo_len);
+void dsyrk_(const char* uplo, const char* trans, const int* n, const int* k, const double* alpha,
+            const double* a, const int* lda, const double* beta, double* c, const int* ldc,
+            std::size_t uplo_len, std::size_t trans_len);
 }
 
 namespace groove::detail {
@@ -44,6 +47,18 @@ void symv(const Eigen::MatrixXd& A, const Eigen::VectorXd& x, Eigen::VectorXd& y
   singleThreadedBlas();
   const double alpha = 1.0, beta = 0.0;
   dsymv_("L", &n, &alpha, A.data(), &n, x.data(), &one, &beta, y.data(), &one, 1);
+}
+
+Eigen::MatrixXd gram(const Eigen::MatrixXd& L) {
+  const int n = int(L.rows()), k = int(L.cols());
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(n, n);
+  if (n == 0 || k == 0) return S;
+  singleThreadedBlas();
+  const double alpha = 1.0, beta = 0.0;
+  dsyrk_("L", "N", &n, &k, &alpha, L.data(), &n, &beta, S.data(), &n, 1, 1);
+  for (int j = 0; j < n; ++j)  // the upper triangle from the lower
+    for (int i = j + 1; i < n; ++i) S(j, i) = S(i, j);
+  return S;
 }
 
 void DenseLU::compute(const Eigen::MatrixXd& A) {

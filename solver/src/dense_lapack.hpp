@@ -23,6 +23,10 @@ void gemv(const Eigen::MatrixXd& A, const Eigen::VectorXd& x, Eigen::VectorXd& y
 // of gemv, which is what a matrix-vector product of this size costs.
 void symv(const Eigen::MatrixXd& A, const Eigen::VectorXd& x, Eigen::VectorXd& y);
 
+// L L^T, both triangles (dsyrk): the Schur complement from its factor, where
+// Eigen's rank update (SSE2) was a fifth of a large mesh's start-up.
+Eigen::MatrixXd gram(const Eigen::MatrixXd& L);
+
 // Flush-to-zero and denormals-are-zero while a float kernel runs: the face
 // Jacobian's far entries (the Schur complement's decay) and the far fill of the
 // sparse factor fall below float's normal range, and denormal arithmetic is slower

@@ -172,7 +172,9 @@ ImplicitIntegrator::Factor& ImplicitIntegrator::factor(double d) {
     for (int i = 0; i < nb; ++i) tmap[bulk_[i]] = i;
     for (std::size_t j = 0; j < face_.size(); ++j) tmap[face_[j]] = nb + int(j);
     nf->schur.setSinglePrecision(opt_.single_solves);
-    if (!nf->schur.compute(detail::submatrix(nf->A, tmap, n, tmap, n), nb))
+    // Every d gives the same pattern: a cached factor's ordering and analysis serve.
+    const detail::SchurFactor* like = cache_.empty() ? nullptr : &cache_.begin()->second->schur;
+    if (!nf->schur.compute(detail::submatrix(nf->A, tmap, n, tmap, n), nb, like))
       throw std::runtime_error("implicit: the iteration matrix is not positive definite");
     ++stats_.factorizations;
     stats_.t_factor += now() - t0;

@@ -1,8 +1,9 @@
 #include "groove/solver/relaxation.hpp"
 
+#include "dense_lapack.hpp"
 #include "sparse_util.hpp"
 
-#include <Eigen/SparseCholesky>
+#include <Eigen/CholmodSupport>
 #include <cmath>
 #include <stdexcept>
 
@@ -10,7 +11,9 @@ namespace groove {
 
 namespace {
 // K u = f on the free dofs (u = 0 on the fixed ones), plus optional springs kt
-// on some free dofs; factorized once, solved for many right-hand sides.
+// on some free dofs; factorized once, solved for many right-hand sides. CHOLMOD's
+// supernodal Cholesky: Eigen's simplicial LDLT took 34 s of a uniform H/16 run's
+// start (and minutes at H/24) for the relaxation's few factorizations.
 class ConstrainedSolve {
  public:
   int factorize(const fem::SparseMatrix& K, const std::vector<char>& fixed,
@@ -23,8 +26,9 @@ class ConstrainedSolve {
     fem::SparseMatrix A = detail::submatrix(K, map_, nfree_, map_, nfree_);
     for (int d : springs)
       if (map_[d] >= 0) A.coeffRef(map_[d], map_[d]) += kt;
-    ldlt_.compute(A);
-    if (ldlt_.info() != Eigen::Success)
+    detail::singleThreadedBlas();  // before CHOLMOD's first BLAS call: reproducible digits
+    chol_.compute(A);
+    if (chol_.info() != Eigen::Success)
       throw std::runtime_error("relaxation: the constrained stiffness is singular");
     return 1;
   }
@@ -32,7 +36,7 @@ class ConstrainedSolve {
     Eigen::VectorXd rhs(nfree_);
     for (std::size_t d = 0; d < map_.size(); ++d)
       if (map_[d] >= 0) rhs[map_[d]] = f[d];
-    const Eigen::VectorXd x = ldlt_.solve(rhs);
+    const Eigen::VectorXd x = chol_.solve(rhs);
     Eigen::VectorXd u = Eigen::VectorXd::Zero(f.size());
     for (std::size_t d = 0; d < map_.size(); ++d)
       if (map_[d] >= 0) u[d] = x[map_[d]];
@@ -42,7 +46,7 @@ class ConstrainedSolve {
  private:
   std::vector<int> map_;
   int nfree_ = 0;
-  Eigen::SimplicialLDLT<fem::SparseMatrix> ldlt_;
+  Eigen::CholmodSupernodalLLT<fem::SparseMatrix> chol_;
 };
 
 // Fixed dofs: the plate and symmetry constraints, u_z of closed contact nodes,

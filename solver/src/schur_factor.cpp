@@ -52,17 +52,11 @@ cholmod_sparse view(Eigen::SparseMatrix<double>& lower) {
 SchurFactor::SchurFactor() : impl_(new Impl) {}
 SchurFactor::~SchurFactor() { delete impl_; }
 
-bool SchurFactor::compute(const Eigen::SparseMatrix<double>& A, int nb) {
-  n_ = int(A.rows());
-  nb_ = nb;
-  const int nt = n_ - nb;
+// The ordering and symbolic factor: the leading block ordered as CHOLMOD would
+// order it alone (the better of AMD and METIS by its own fill count), the trailing
+// dofs after it as given.
+void SchurFactor::analyze(Eigen::SparseMatrix<double>& lower, int nb) {
   Impl& m = *impl_;
-  if (m.L) cholmod_free_factor(&m.L, &m.c);
-
-  // The leading block ordered as CHOLMOD would order it alone (the better of AMD
-  // and METIS by its own fill count), the trailing dofs after it as given.
-  Eigen::SparseMatrix<double> lower = A.triangularView<Eigen::Lower>();
-  lower.makeCompressed();
   {
     Eigen::SparseMatrix<double> Abb = lower.topLeftCorner(nb, nb);
     Abb.makeCompressed();
@@ -88,6 +82,28 @@ bool SchurFactor::compute(const Eigen::SparseMatrix<double>& A, int nb) {
   for (int k = 0; k < n_; ++k)
     if ((k < nb) != (P[k] < nb)) throw std::logic_error("SchurFactor: trailing dofs not last");
   m.perm.assign(P, P + n_);
+}
+
+bool SchurFactor::compute(const Eigen::SparseMatrix<double>& A, int nb, const SchurFactor* like) {
+  n_ = int(A.rows());
+  nb_ = nb;
+  const int nt = n_ - nb;
+  Impl& m = *impl_;
+  if (m.L) cholmod_free_factor(&m.L, &m.c);
+
+  Eigen::SparseMatrix<double> lower = A.triangularView<Eigen::Lower>();
+  lower.makeCompressed();
+  cholmod_sparse cs = view(lower);
+  if (like && like->impl_->L && like->n_ == n_ && like->nb_ == nb &&
+      long(like->impl_->L->n) == long(n_)) {
+    // The same pattern: the other factor's ordering and supernodes (a copy; its
+    // values are overwritten by the numeric factorization).
+    m.perm = like->impl_->perm;
+    m.L = cholmod_copy_factor(like->impl_->L, &m.c);
+    if (!m.L) throw std::runtime_error("CHOLMOD copy_factor failed");
+  } else {
+    analyze(lower, nb);
+  }
   cholmod_factorize(&cs, m.L, &m.c);
   m.xf.clear();
   if (m.c.status != CHOLMOD_OK || m.L->minor != m.L->n) return false;
@@ -111,9 +127,7 @@ bool SchurFactor::compute(const Eigen::SparseMatrix<double>& A, int nb) {
       }
   }
   // Trailing rows are ordered as given, so S is in the caller's t order.
-  S_.setZero(nt, nt);
-  S_.selfadjointView<Eigen::Lower>().rankUpdate(Ltt);
-  S_ = S_.selfadjointView<Eigen::Lower>();
+  S_ = gram(Ltt);
   if (single_) setSinglePrecision(true);
   return true;
 }

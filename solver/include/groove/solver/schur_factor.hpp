@@ -26,7 +26,9 @@ class SchurFactor {
 
   /// A (full or lower storage, symmetric) over the dofs [b..., t...]: the first
   /// nb are the leading block. Returns false when A is not positive definite.
-  bool compute(const Eigen::SparseMatrix<double>& A, int nb);
+  /// With `like` (a factor of a matrix of the same pattern and nb), its ordering
+  /// and symbolic analysis are reused: only the numeric factorization runs.
+  bool compute(const Eigen::SparseMatrix<double>& A, int nb, const SchurFactor* like = nullptr);
 
   const Eigen::MatrixXd& schur() const { return S_; }    ///< nt x nt
 
@@ -44,6 +46,7 @@ class SchurFactor {
 
  private:
   struct Impl;
+  void analyze(Eigen::SparseMatrix<double>& lower, int nb);
   void forwardLeading(Eigen::VectorXd& x) const;  // in the factor's order
   void backLeading(Eigen::VectorXd& x) const;
   template <class Sweep>
