@@ -270,6 +270,14 @@ class SimulateCommand : public Command {
     auto say = [&](const std::string& s) {
       if (!quiet_ && (!json_ || tty)) std::fprintf(stderr, "%s\n", s.c_str());
     };
+    // With checkpoints, SIGINT / SIGTERM are caught from here on: during the meshing
+    // and the relaxation (minutes on fine meshes) a signal ends the run cleanly after
+    // them (there is no state to keep yet), later at the next checkpoint boundary.
+    std::optional<SignalGuard> signals;
+    if (!checkpoint_.empty()) {
+      signals.emplace();
+      sim_.stop_request = &g_signal;
+    }
     const BlockModel block(generateMesh(g, mesh_), g, material_, friction_, loading_);
     say("mesh: " + std::to_string(block.mesh().numNodes()) + " nodes, " +
         std::to_string(block.mesh().numTets()) + " tetrahedra" + (mesh_.half ? " (half model)" : ""));
@@ -281,6 +289,11 @@ class SimulateCommand : public Command {
                   block.contact().nodes.size(), relaxed.open,
                   relaxed.plate_force / block.normalForce());
     say(buf);
+    if (g_signal && signals) {
+      std::fprintf(stderr, "groove simulate: interrupted before the push started (nothing to resume; "
+                   "run it again)\n");
+      return 128 + int(g_signal);
+    }
     if (relaxed.unsettled)
       std::fprintf(stderr, "groove simulate: warning: the relaxation's stick/slip sets cycled; %d contact "
                    "nodes were still flipping (the push starts from the last equilibrium)\n", relaxed.unsettled);
@@ -341,11 +354,6 @@ class SimulateCommand : public Command {
       std::filesystem::remove(secondCheckpoint(), ec);
     }
     if (resume_state_) say("resuming from " + ckpt_path_);
-    std::optional<SignalGuard> signals;
-    if (!checkpoint_.empty()) {
-      signals.emplace();
-      sim_.stop_request = &g_signal;
-    }
     SimulationResult res;
     try {
       res = runStickSlip(block, in, sim_, analysis, out_.empty() ? nullptr : &runfile, progress);

@@ -40,7 +40,8 @@ pid_t spawn(const fs::path& dir, const std::string& args) {
 // Returns once the spawned run steps (it has named its integrator on stderr; its
 // signal handlers follow within microseconds) and then `ms` more milliseconds: a
 // signal sent at a fixed time after the start raced the meshing and relaxation
-// (which a signal still ends) on a loaded machine, and the end of a fast run.
+// (where a signal ends the run with nothing to resume) on a loaded machine, and the
+// end of a fast run.
 void waitUntilStepping(const fs::path& dir, int ms) {
   const auto t0 = std::chrono::steady_clock::now();
   while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
@@ -240,4 +241,20 @@ TEST_F(Cli, ErrorEstimateResumesItsSecondMesh) {
   EXPECT_TRUE(std::isfinite(summary(dir_ / "run.h5", "mu_M_second")));
   EXPECT_EQ(groove::readDataset((dir_ / "ref.h5").string(), "/timeseries/FT_FN"),
             groove::readDataset((dir_ / "run.h5").string(), "/timeseries/FT_FN"));
+}
+
+TEST_F(Cli, SignalDuringTheRelaxationEndsTheRunCleanly) {
+  // Uniform H/12: the relaxation takes about 1.5 s after the mesh line.
+  const pid_t pid = spawn(dir_, "simulate --phi 0 --dx 0.0833333 --out run.h5");
+  waitFor(dir_, "mesh:", 0);
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << "SIGINT must end the run cleanly, not kill it";
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGINT);
+  std::ifstream log(dir_ / "spawn.log");
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("before the push started"), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(dir_ / "run.h5"));
+  EXPECT_FALSE(fs::exists(dir_ / "run.h5.ckpt"));
 }
