@@ -96,7 +96,10 @@ class SimulateCommand : public Command {
     r.add("integrator", "dt-min", &implicit_.dt_min,
           "implicit: a step rejected below this size fails the run with a diagnosis", "time");
     r.add("integrator", "newton-tol", &implicit_.newton_tol,
-          "implicit: Newton stops at a full step below this times (V + max |v|)", "-");
+          "implicit: Newton stops at a full step below this times (V + max |v|) (0: tol / 1000)", "-");
+    r.add("integrator", "refresh-ratio", &implicit_.refresh_ratio,
+          "implicit: refresh the chord Newton's LU when its residual contracts by less than this "
+          "(0: when the iterations still needed would cost more than a refresh)", "-");
     r.addFlag("integrator", "double-solves", &double_solves_,
               "implicit: sparse triangular solves in double precision (default: single, for the "
               "stage corrections; the check of that choice)");

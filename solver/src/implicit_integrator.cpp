@@ -18,6 +18,8 @@ void ImplicitOptions::validate() const {
   require("dt-max", dt_max, nonNegative());
   require("cache", cache >= 1, "must be >= 1");
   require("rungs", rungs >= 1 && rungs <= 16, "must be in [1, 16]");
+  require("refresh-ratio", refresh_ratio, halfOpen(0.0, 1.0));
+  require("newton-tol", newton_tol, halfOpen(0.0, 1.0));
 }
 
 
@@ -58,6 +60,7 @@ ImplicitIntegrator::ImplicitIntegrator(const BlockModel& block, const Relaxation
   opt_.validate();
   const auto& mat = block.bulk().material();
   drive_ = PlateDrive{block.loading().V, opt_.t_ramp < 0 ? mat.etaT() / mat.E1() : opt_.t_ramp};
+  if (opt_.newton_tol <= 0) opt_.newton_tol = 1e-3 * opt_.tol;
   if (opt_.dt_max <= 0) opt_.dt_max = block.design().L * 1e-4 / block.loading().V;
   K_ = block.bulk().stiffness();
   C_ = block.bulk().viscosity();
@@ -206,6 +209,19 @@ void ImplicitIntegrator::products(const Eigen::VectorXd& x, Eigen::VectorXd& Kx,
   Cx = detail::symmetricProduct(C_, x);
 }
 
+// Whether the chord iteration should refresh its LU: when the iterations it still
+// needs at the last contraction (residual ratio^2 `ratio2`, the correction `togo`
+// times the tolerance) would cost more than a refresh, counted in flops (2/3 n^3
+// for the LU against ~20 n^2 for an iteration with its residuals), or when it
+// contracts by less than 0.9.
+bool ImplicitIntegrator::slowChord(double ratio2, double togo, int n) const {
+  if (opt_.refresh_ratio > 0) return ratio2 > opt_.refresh_ratio * opt_.refresh_ratio;
+  const double rho = std::sqrt(ratio2);
+  if (!(rho < 0.9)) return true;
+  if (togo <= 1.0) return false;
+  return std::log(togo) / -std::log(rho) > std::max(2.0, n / 30.0);
+}
+
 bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
                                     const Eigen::VectorXd& vbase, const Eigen::VectorXd& Kqbase,
                                     double ts, Stage& out) {
@@ -332,7 +348,8 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
     double phi = residual(vc, H, lin);
     bool converged = false;
     // Chord iterations on a cached LU of S - d J, refreshed when it stops
-    // paying: a line search that fails, or a residual reduction worse than 0.3.
+    // paying: a line search that fails, or a contraction too slow for the
+    // iterations still to go (slowChord).
     // The law is piecewise linear, so with a fresh LU and the right branches one
     // iteration is exact; in long sticking phases the same LU serves many steps.
     bool fresh = false;
@@ -362,9 +379,9 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
         F.lu_valid = false;       // retry with a fresh one
         continue;
       }
-      const double scale = V + vc.cwiseAbs().maxCoeff();
-      converged = (step == 1.0 && dv.cwiseAbs().maxCoeff() <= opt_.newton_tol * scale) || phit == 0.0;
-      if (!converged && phit > 0.09 * phi) F.lu_valid = false;  // slow: refresh the LU
+      const double scale = V + vc.cwiseAbs().maxCoeff(), dvmax = dv.cwiseAbs().maxCoeff();
+      converged = (step == 1.0 && dvmax <= opt_.newton_tol * scale) || phit == 0.0;
+      if (!converged && slowChord(phit / phi, dvmax / (opt_.newton_tol * scale), nx)) F.lu_valid = false;
       vc.swap(vt);
       H.swap(Ht);
       std::swap(lin, lint);

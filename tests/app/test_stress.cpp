@@ -85,9 +85,10 @@ TEST_F(Cli, MuMIsStableUnderTheTolerance) {
 }
 
 TEST_F(Cli, ABrokenEnergyBalanceIsDiagnosed) {
-  // A Newton stopped at 10% of the velocities and a loose error control: the
+  // A Newton stopped at 50% of the velocities and a loose error control: the
   // balance misses by several percent, and the run must say so (stderr and run file).
-  const Result r = run(kBase + " --depth 0.5 --newton-tol 0.1 --tol 0.5 --out run.h5");
+  // (At 10% it missed by 7.7% until the chord LU was refreshed by cost; then by 0.09%.)
+  const Result r = run(kBase + " --depth 0.5 --newton-tol 0.5 --tol 0.5 --out run.h5");
   ASSERT_EQ(r.status, 0) << r.err;
   const fs::path f = dir_ / "run.h5";
   ASSERT_GT(attr(f, "energy_residual"), 0.01) << "the sloppy run closed its balance: pick a sloppier one";

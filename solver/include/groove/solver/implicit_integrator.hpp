@@ -47,7 +47,10 @@ struct ImplicitOptions {
   double t_ramp = -1;     ///< plate acceleration time; < 0: eta_t / E1
   int cache = 48;         ///< factorizations kept (one per step size)
   int rungs = 2;          ///< step-size ladder 2^(k/rungs): rungs per doubling
-  double newton_tol = 1e-11;  ///< Newton stops at a full step below this x (V + max|v|)
+  /// Newton stops at a full step below this x (V + max|v|); 0: tol / 1000, so that
+  /// its error stays a thousandth of the local error the step controller allows.
+  double newton_tol = 0;
+  double refresh_ratio = 0;   ///< refresh the chord LU when the residual contracts by less (0: by cost)
   /// The sparse triangular solves with a single-precision copy of the factor (each
   /// stage solves for a correction to its guess, so they lose nothing measurable).
   bool single_solves = true;
@@ -99,6 +102,7 @@ class ImplicitIntegrator : public Integrator {
   };
   Factor& factor(double d);
   /// out.v (with out.Kv, out.Cv) is the guess; Kqbase = K qbase.
+  bool slowChord(double ratio2, double togo, int n) const;
   bool solveStage(double d, const Eigen::VectorXd& qbase, const Eigen::VectorXd& vbase,
                   const Eigen::VectorXd& Kqbase, double ts, Stage& out);
   void products(const Eigen::VectorXd& x, Eigen::VectorXd& Kx, Eigen::VectorXd& Cx) const;
