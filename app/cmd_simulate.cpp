@@ -365,6 +365,17 @@ class SimulateCommand : public Command {
     }
     if (tty) std::fprintf(stderr, "\n");
     if (!res.energy_warning.empty()) std::fprintf(stderr, "groove simulate: warning: %s\n", res.energy_warning.c_str());
+    if (integrator_ != "explicit") {
+      // A cache smaller than the step-size rungs a run visits refactorizes all the time
+      // (measured: graded H/32 with --cache 16, 2,036 factorizations in 4,800 steps,
+      // 90% of the run); a run normally needs a few dozen.
+      const auto& is = static_cast<const ImplicitIntegrator&>(in).stats();
+      if (is.factorizations > 4L * implicit_.cache && is.factorizations * 20L > is.accepted)
+        std::fprintf(stderr, "groove simulate: warning: %ld factorizations in %ld steps: the factor cache "
+                     "(--cache %d) is smaller than the step sizes this run visits; a larger one would be "
+                     "faster (each cached factor holds the sparse factor and the dense face blocks)\n",
+                     long(is.factorizations), long(is.accepted), implicit_.cache);
+    }
     if (res.interrupted) {
       std::fprintf(stderr, "groove simulate: %s; continue with --resume %s\n", res.stop_reason.c_str(),
                    checkpoint_.c_str());
