@@ -101,7 +101,7 @@ TEST_F(Cli, ABrokenEnergyBalanceIsDiagnosed) {
 TEST_F(Cli, AThrashingFactorCacheIsReported) {
   // One cached factor for a run that visits many step sizes: refactorized nearly every
   // step; the run must say so and name the option. The default cache does not warn.
-  const Result small = run("simulate --phi 0 --dx 0.25 --cycles 2 --cache 1");
+  const Result small = run("simulate --phi 0 --dx 0.25 --max-steps 400 --cache 1");
   ASSERT_EQ(small.status, 0) << small.err;
   EXPECT_NE(small.err.find("--cache 1"), std::string::npos) << small.err;
   const Result normal = run("simulate --phi 0 --dx 0.25 --cycles 2");
