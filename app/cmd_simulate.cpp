@@ -238,10 +238,8 @@ class SimulateCommand : public Command {
     SimulationOptions opt = sim_;
     opt.checkpoint_path = secondCheckpoint();
     opt.checkpoint_at_end = false;
-    opt.snapshot_U.clear();
-    opt.snapshot_every = 0;
-    std::unique_ptr<StateArchive> state;
     opt.resume = nullptr;
+    std::unique_ptr<StateArchive> state;
     if (resume_state_ && !opt.checkpoint_path.empty() && std::filesystem::exists(opt.checkpoint_path)) {
       state = std::make_unique<StateArchive>(StateArchive::read(opt.checkpoint_path, "resume"));
       checkResume(parameterAttributes(*reg_), state->parameters, opt.checkpoint_path);

@@ -94,8 +94,7 @@ bool SchurFactor::compute(const Eigen::SparseMatrix<double>& A, int nb, const Sc
   Eigen::SparseMatrix<double> lower = A.triangularView<Eigen::Lower>();
   lower.makeCompressed();
   cholmod_sparse cs = view(lower);
-  if (like && like->impl_->L && like->n_ == n_ && like->nb_ == nb &&
-      long(like->impl_->L->n) == long(n_)) {
+  if (like && like->impl_->L && like->n_ == n_ && like->nb_ == nb) {
     // The same pattern: the other factor's ordering and supernodes (a copy; its
     // values are overwritten by the numeric factorization).
     m.perm = like->impl_->perm;

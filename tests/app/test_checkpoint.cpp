@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <initializer_list>
 #include <iterator>
 #include <thread>
 
@@ -37,33 +38,27 @@ pid_t spawn(const fs::path& dir, const std::string& args) {
   return pid;
 }
 
-// Returns once the spawned run steps (it has named its integrator on stderr; its
-// signal handlers follow within microseconds) and then `ms` more milliseconds: a
-// signal sent at a fixed time after the start raced the meshing and relaxation
-// (where a signal ends the run with nothing to resume) on a loaded machine, and the
-// end of a fast run.
-void waitUntilStepping(const fs::path& dir, int ms) {
+// Returns once the spawned run's stderr shows one of `texts` and then `ms` more
+// milliseconds.
+void waitFor(const fs::path& dir, std::initializer_list<const char*> texts, int ms) {
   const auto t0 = std::chrono::steady_clock::now();
-  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
+  auto seen = [&] {
     std::ifstream log(dir / "spawn.log");
-    const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
-    if (text.find("TR-BDF2") != std::string::npos || text.find("explicit dt") != std::string::npos) break;
+    const std::string got((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+    for (const char* t : texts)
+      if (got.find(t) != std::string::npos) return true;
+    return false;
+  };
+  while (!seen() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
   std::this_thread::sleep_for(std::chrono::milliseconds(ms));
 }
 
-// Returns once the spawned run's stderr shows `text` and then `ms` more milliseconds.
-void waitFor(const fs::path& dir, const std::string& text, int ms) {
-  const auto t0 = std::chrono::steady_clock::now();
-  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
-    std::ifstream log(dir / "spawn.log");
-    const std::string got((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
-    if (got.find(text) != std::string::npos) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(ms));
-}
+// Returns once the spawned run steps (it has named its integrator on stderr; stepping
+// follows within microseconds) and then `ms` more milliseconds: a signal sent at a
+// fixed time after the start raced the meshing and relaxation (where a signal ends
+// the run with nothing to resume) on a loaded machine, and the end of a fast run.
+void waitUntilStepping(const fs::path& dir, int ms) { waitFor(dir, {"TR-BDF2", "explicit dt"}, ms); }
 
 // The steps a checkpoint holds; every time it exists it must be a complete one.
 long checkpointSteps(const fs::path& f) {
@@ -220,7 +215,7 @@ TEST_F(Cli, ErrorEstimateResumesItsSecondMesh) {
   const Result ref = run(est + " --out ref.h5");
   ASSERT_EQ(ref.status, 0) << ref.err;
   const pid_t pid = spawn(dir_, est + " --out run.h5");
-  waitFor(dir_, "error estimate: the same run", 300);
+  waitFor(dir_, {"error estimate: the same run"}, 300);
   kill(pid, SIGTERM);
   int status = 0;
   waitpid(pid, &status, 0);
@@ -246,7 +241,7 @@ TEST_F(Cli, ErrorEstimateResumesItsSecondMesh) {
 TEST_F(Cli, SignalDuringTheRelaxationEndsTheRunCleanly) {
   // Uniform H/12: the relaxation takes about 1.5 s after the mesh line.
   const pid_t pid = spawn(dir_, "simulate --phi 0 --dx 0.0833333 --out run.h5");
-  waitFor(dir_, "mesh:", 0);
+  waitFor(dir_, {"mesh:"}, 0);
   kill(pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);

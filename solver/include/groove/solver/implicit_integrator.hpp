@@ -101,8 +101,8 @@ class ImplicitIntegrator : public Integrator {
     Eigen::VectorXd Kq, Kv, Cv;      // K q, K v, C v: carried from stage to stage
   };
   Factor& factor(double d);
-  /// out.v (with out.Kv, out.Cv) is the guess; Kqbase = K qbase.
   bool slowChord(double ratio2, double togo, int n) const;
+  /// out.v (with out.Kv, out.Cv) is the guess; Kqbase = K qbase.
   bool solveStage(double d, const Eigen::VectorXd& qbase, const Eigen::VectorXd& vbase,
                   const Eigen::VectorXd& Kqbase, double ts, Stage& out);
   void products(const Eigen::VectorXd& x, Eigen::VectorXd& Kx, Eigen::VectorXd& Cx) const;
