@@ -1,8 +1,9 @@
 #pragma once
 // The implicit integrator's cached factorization for one step size (private to
-// solver/src: implicit_integrator.cpp steps with it, implicit_state.cpp saves
-// and restores which ones exist).
+// solver/src: implicit_factor.cpp makes and caches them, implicit_integrator.cpp
+// steps with them, implicit_state.cpp saves and restores which ones exist).
 #include <Eigen/Dense>
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,12 @@
 #include "dense_lapack.hpp"
 
 namespace groove {
+
+namespace detail {
+inline double now() {  // wall seconds, for the integrator's time statistics
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace detail
 
 struct ImplicitIntegrator::Factor {
   fem::SparseMatrix A;        // M + d C + d^2 K
