@@ -1,16 +1,16 @@
 // groove simulate: the 3D FEM stick-slip run (relaxation, then the push).
+#include <omp.h>
 #include <unistd.h>
-
-#include <csignal>
-#include <filesystem>
 
 #include <chrono>
 #include <cmath>
-#include <optional>
-#include <tuple>
+#include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <optional>
 #include <sstream>
+#include <tuple>
 
 #include "command.hpp"
 #include "common.hpp"
@@ -416,6 +416,9 @@ class SimulateCommand : public Command {
     j["diverged"] = res.diverged;
     j["steps"] = res.steps;
     j["wall_s"] = res.wall_s;
+    // What the solver's loops ran on: OMP_NUM_THREADS (meshing must not change it) and
+    // the cap main() sets on every team.
+    j["threads"] = {{"openmp", omp_get_max_threads()}, {"limit", omp_get_thread_limit()}};
     j["integrator"] = integrator_;
     if (integrator_ == "explicit") {
       j["dt"] = dt_report;

@@ -5,6 +5,30 @@
 //   groove mesh --nx 3 --phi 0.5 --depth 0.5 --dx 0.0625 --out block.msh
 //
 // Every subcommand takes --config FILE.toml (flags override it) and --json.
+#include <omp.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <string>
+
 #include "command.hpp"
 
-int main(int argc, char** argv) { return groove::app::runGroove(argc, argv); }
+namespace {
+// CHOLMOD's supernodal factorization asks OpenMP for 4 threads in its assembly
+// loops whatever OMP_NUM_THREADS says, and only OMP_THREAD_LIMIT, read once when
+// the OpenMP runtime starts, caps such a request. Workers beyond the cores spin
+// for them and slow every thread (measured, H/8 run on one thread of a 2-core
+// machine: 14.7 s, 13.3 s with the limit; the same digits). So the process
+// starts itself again, once, with the limit set to its thread count.
+void limitOpenMPThreads(char** argv) {
+  if (std::getenv("OMP_THREAD_LIMIT")) return;
+  const std::string n = std::to_string(omp_get_max_threads());
+  setenv("OMP_THREAD_LIMIT", n.c_str(), 1);
+  execv("/proc/self/exe", argv);  // where that fails, run without the limit
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  limitOpenMPThreads(argv);
+  return groove::app::runGroove(argc, argv);
+}

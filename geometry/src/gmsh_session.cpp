@@ -1,6 +1,7 @@
 #include "gmsh_session.hpp"
 
 #include <gmsh.h>
+#include <omp.h>
 
 namespace groove::detail {
 
@@ -11,7 +12,7 @@ std::mutex& gmshMutex() {
 }
 }  // namespace
 
-GmshSession::GmshSession(bool verbose) : lock_(gmshMutex()) {
+GmshSession::GmshSession(bool verbose) : lock_(gmshMutex()), threads_(omp_get_max_threads()) {
   gmsh::initialize(0, nullptr, /*readConfigFiles=*/false);
   gmsh::option::setNumber("General.Terminal", verbose ? 1 : 0);
   gmsh::option::setNumber("General.Verbosity", verbose ? 5 : 0);
@@ -23,6 +24,7 @@ GmshSession::~GmshSession() {
   } catch (...) {
     // A destructor must not throw; gmsh's state is gone either way.
   }
+  omp_set_num_threads(threads_);
 }
 
 }  // namespace groove::detail

@@ -2,10 +2,19 @@
 
 #include <dlfcn.h>
 
+#include <algorithm>
 #include <limits>
 
 extern "C" {
 void sgetrf_(const int* m, const int* n, float* a, const int* lda, int* ipiv, int* info);
+void slaswp_(const int* n, float* a, const int* lda, const int* k1, const int* k2, const int* ipiv,
+             const int* incx);
+void strsm_(const char* side, const char* uplo, const char* transa, const char* diag, const int* m,
+            const int* n, const float* alpha, const float* a, const int* lda, float* b, const int* ldb,
+            std::size_t, std::size_t, std::size_t, std::size_t);
+void sgemm_(const char* transa, const char* transb, const int* m, const int* n, const int* k,
+            const float* alpha, const float* a, const int* lda, const float* b, const int* ldb,
+            const float* beta, float* c, const int* ldc, std::size_t, std::size_t);
 void sgetrs_(const char* trans, const int* n, const int* nrhs, const float* a, const int* lda,
              const int* ipiv, float* b, const int* ldb, int* info, std::size_t trans_len);
 void dgemv_(const char* trans, const int* m, const int* n, const double* alpha, const double* a,
@@ -68,11 +77,42 @@ void DenseLU::compute(const Eigen::MatrixXd& A) {
 
 void DenseLU::factorize() {
   singleThreadedBlas();
-  const int n = int(lu_.rows());
+  const int n = int(lu_.rows()), one = 1;
+  constexpr int kPanel = 64;
+  const float plus = 1.0f, minus = -1.0f;
   piv_.assign(n, 0);
   int info = 0;
+  float* A = lu_.data();
   FlushDenormals ftz;
-  if (n > 0) sgetrf_(&n, &n, lu_.data(), &n, piv_.data(), &info);
+  for (int j = 0; j < n; j += kPanel) {
+    const int jb = std::min(kPanel, n - j), m = n - j, k1 = j + 1, k2 = j + jb;
+    int panel_info = 0;
+    sgetrf_(&m, &jb, A + j + std::size_t(j) * n, &n, piv_.data() + j, &panel_info);
+    if (panel_info > 0 && info == 0) info = panel_info + j;
+    for (int i = j; i < k2; ++i) piv_[i] += j;  // global, 1-based rows
+    if (j > 0) slaswp_(&j, A, &n, &k1, &k2, piv_.data(), &one);
+    // Columns c .. c + w - 1 right of the panel: the panel's row swaps, U_12 = L_11^-1 A_12,
+    // A_22 -= L_21 U_12.
+    auto update = [&](int c, int w) {
+      if (w <= 0) return;
+      float* Ac = A + std::size_t(c) * n;
+      slaswp_(&w, Ac, &n, &k1, &k2, piv_.data(), &one);
+      strsm_("L", "L", "N", "U", &jb, &w, &plus, A + j + std::size_t(j) * n, &n, Ac + j, &n, 1, 1, 1, 1);
+      const int below = m - jb;
+      if (below > 0)
+        sgemm_("N", "N", &below, &w, &jb, &minus, A + k2 + std::size_t(j) * n, &n, Ac + j, &n, &plus,
+               Ac + k2, &n, 1, 1);
+    };
+    // Side by side only where each half is worth a thread's wake-up (measured: on the
+    // default mesh's face Jacobians, a few hundred rows, two halves were slower).
+    const int c0 = k2, nc = n - c0;
+    if (nc < 512) {
+      update(c0, nc);
+    } else {
+      const int half = nc / 2 / 16 * 16;  // a multiple of the vector width
+      sideBySide([&] { update(c0, half); }, [&] { update(c0 + half, nc - half); });
+    }
+  }
   singular_ = info != 0 || !lu_.allFinite();
 }
 

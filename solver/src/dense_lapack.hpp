@@ -42,12 +42,41 @@ struct FlushDenormals {
 struct FlushDenormals {};  // elsewhere only slower, not different in what it converges to
 #endif
 
+// Runs a() and b() side by side (OpenMP sections; one after the other on one
+// thread), each in the caller's floating-point mode: MXCSR, FTZ/DAZ included, is
+// per thread, and a worker without the caller's flush mode would round otherwise.
+// The work is cut in two by the caller, never by the thread count, so any thread
+// count gives the same digits.
+template <class A, class B>
+void sideBySide(A&& a, B&& b) {
+#if defined(__SSE__)
+  const unsigned csr = _mm_getcsr();
+  auto in = [csr](auto&& f) {
+    const unsigned saved = _mm_getcsr();
+    _mm_setcsr(csr);
+    f();
+    _mm_setcsr(saved);
+  };
+#else
+  auto in = [](auto&& f) { f(); };
+#endif
+#pragma omp parallel sections
+  {
+#pragma omp section
+    in(a);
+#pragma omp section
+    in(b);
+  }
+}
+
 // LU with partial pivoting in single precision (sgetrf / sgetrs), for the face
 // Newton's chord iteration: the LU only maps residuals to corrections, the residual
 // is evaluated in double, so the iterates converge to the same tolerance; a float
 // LU is twice as fast (measured, n = 300: 0.51 against 0.99 ms), and the chord
-// LU is mostly stale anyway. An exactly singular matrix is kept: its solves return
-// NaN, which the Newton treats as a failed stage.
+// LU is mostly stale anyway. Blocked by panels of 64 columns (LAPACK's right-looking
+// algorithm) so that each panel's update of the columns to its right, where 512 or
+// more, is cut in two halves, run side by side. An exactly singular matrix is kept:
+// its solves return NaN, which the Newton treats as a failed stage.
 class DenseLU {
  public:
   void compute(const Eigen::MatrixXd& A);

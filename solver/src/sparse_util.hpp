@@ -39,7 +39,8 @@ inline bool samePattern(const Eigen::SparseMatrix<double>& A, const Eigen::Spars
 
 /// A x and B x for symmetric A, B of the same compressed pattern, in one pass over it
 /// (column j is row j), with two partial sums per row: one chain of dependent
-/// additions was what the product cost.
+/// additions was what the product cost. Rows are shared out among the OpenMP
+/// threads; each is summed by one of them in the same order for any thread count.
 inline void symmetricProducts(const Eigen::SparseMatrix<double>& A, const Eigen::SparseMatrix<double>& B,
                               const Eigen::VectorXd& x, Eigen::VectorXd& Ax, Eigen::VectorXd& Bx) {
   const int n = int(A.outerSize());
@@ -47,6 +48,7 @@ inline void symmetricProducts(const Eigen::SparseMatrix<double>& A, const Eigen:
   const double *av = A.valuePtr(), *bv = B.valuePtr();
   Ax.resize(n);
   Bx.resize(n);
+#pragma omp parallel for schedule(static) if (n > 4096)
   for (int j = 0; j < n; ++j) {
     double a0 = 0, a1 = 0, b0 = 0, b1 = 0;
     int p = outer[j];

@@ -1,6 +1,7 @@
 // Checkpoint and restart, determinism: a run killed with SIGKILL and resumed
 // gives the run that was never killed; SIGTERM writes a checkpoint and stops;
-// the same inputs give the same bytes; the thread count does not change mu_M.
+// the same inputs give the same bytes; the thread count does not change mu_M, and
+// the solver runs on the threads asked for.
 #include <hdf5.h>
 #include <signal.h>
 
@@ -10,6 +11,8 @@
 #include <initializer_list>
 #include <iterator>
 #include <thread>
+
+#include <nlohmann/json.hpp>
 
 #include "cli_fixture.hpp"
 #include "groove/geometry/parameter.hpp"
@@ -191,6 +194,21 @@ TEST_F(Cli, ThreadCountDoesNotChangeMuM) {
   const double m1 = summary(dir_ / "t1.h5", "mu_M"), m2 = summary(dir_ / "t2.h5", "mu_M");
   ASSERT_TRUE(std::isfinite(m1));
   EXPECT_LE(std::abs(m1 - m2), 1e-9 * std::abs(m1)) << m1 << " vs " << m2;
+}
+
+TEST_F(Cli, TheSolverRunsOnTheRequestedThreads) {
+  // gmsh sets OpenMP's thread count to its own (1) when it meshes: every solver loop
+  // after the mesh then ran on one thread. And main() caps every OpenMP team
+  // (CHOLMOD asks for 4 whatever OMP_NUM_THREADS says) at the thread count.
+  for (const int n : {1, 2, 3}) {
+    const std::string cmd = "cd '" + dir_.string() + "' && env -u OMP_THREAD_LIMIT OMP_NUM_THREADS=" +
+                            std::to_string(n) + " '" + GROOVE_BINARY +
+                            "' simulate --phi 0 --dx 0.5 --max-steps 3 --json > t.json 2>/dev/null";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    const auto j = nlohmann::json::parse(slurp((dir_ / "t.json").string()));
+    EXPECT_EQ(j["threads"]["openmp"].get<int>(), n);
+    EXPECT_EQ(j["threads"]["limit"].get<int>(), n);
+  }
 }
 
 TEST_F(Cli, ExplicitRunResumesExactly) {

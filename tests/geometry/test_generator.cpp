@@ -2,6 +2,8 @@
 // planes the design needs, mirror symmetry, continuity in the design, grading.
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <thread>
 
 #include "groove/geometry/generator.hpp"
@@ -231,6 +233,17 @@ TEST(Generator, ConcurrentCallsGiveTheSameMesh) {
     EXPECT_TRUE(m.nodes == reference.nodes);
     EXPECT_TRUE(m.tets == reference.tets);
   }
+}
+
+// gmsh sets OpenMP's thread count to its option's (1) when it starts and meshes;
+// the caller's must come back, or every solver loop after a mesh runs on one thread.
+TEST(Generator, MeshingKeepsTheCallersThreadCount) {
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(3);
+  const Mesh m = generateMesh(design(1, 0.5, 0.5), options(0.25));
+  EXPECT_GT(m.tets.rows(), 0);
+  EXPECT_EQ(omp_get_max_threads(), 3);
+  omp_set_num_threads(saved);
 }
 
 TEST(MeshStatsTest, RadiusRatioOfKnownTets) {

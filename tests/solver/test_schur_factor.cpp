@@ -1,6 +1,7 @@
 // SchurFactor against dense linear algebra on an SPD matrix with the structure
 // of an FEM iteration matrix (a 3D grid Laplacian plus a mass shift).
 #include <gtest/gtest.h>
+#include <omp.h>
 #include <cmath>
 
 #include <Eigen/Dense>
@@ -135,6 +136,42 @@ TEST(DenseLU, FloatLUConvergesChordStepsToTheDoubleSolution) {
   EXPECT_GT((x - x_ref).norm(), 1e-12 * x_ref.norm());  // it is float
   for (int it = 0; it < 4; ++it) x -= lu.solve(J * x - b);
   EXPECT_LT((x - x_ref).norm(), 1e-14 * x_ref.norm());
+}
+
+// The blocked LU (panels of 64, the updates right of a panel cut in two halves
+// where 512 columns or more remain) against Eigen's double LU, and the digits of the
+// LU and of the fused products (rows shared out among the threads) the same on 1, 2
+// and 3 threads: the cuts are fixed by the sizes, never by the thread count.
+TEST(DenseLU, BlockedLUIsAccurateAndTheSameOnAnyThreadCount) {
+  const int n = 700;  // 11 panels, the first three cut in two
+  Eigen::MatrixXd J(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) J(i, j) = std::cos(0.37 * i * j + 0.1 * j) + (i == j ? 3.0 : 0.0);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, -1.0, 1.0).array().sin();
+  const Eigen::VectorXd x_ref = J.partialPivLu().solve(b);
+  const int saved = omp_get_max_threads();
+  std::vector<Eigen::VectorXd> x, Kx;
+  const Eigen::SparseMatrix<double> A = gridMatrix(20, 16, 16);  // 5,120 rows: the parallel loop
+  const Eigen::VectorXd v = Eigen::VectorXd::LinSpaced(A.rows(), -2.0, 1.0).array().sin();
+  for (int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    groove::detail::DenseLU lu;
+    lu.compute(J);
+    x.push_back(lu.solve(b));
+    Eigen::VectorXd Av, Bv;
+    groove::detail::symmetricProducts(A, A, v, Av, Bv);
+    Kx.push_back(Av);
+  }
+  omp_set_num_threads(saved);
+  // In float (cond(J) = 3.4e4), as accurate as Eigen's float LU of the same matrix
+  // (measured: 3.8e-4 against 1.0e-3; OpenBLAS's sgetrf of the whole matrix 9.5e-4).
+  const Eigen::VectorXf xf = J.cast<float>().partialPivLu().solve(b.cast<float>());
+  EXPECT_LT((x[0] - x_ref).norm(), (xf.cast<double>() - x_ref).norm());
+  for (int t = 1; t < 3; ++t) {
+    EXPECT_TRUE(x[t] == x[0]) << t + 1 << " threads";
+    EXPECT_TRUE(Kx[t] == Kx[0]) << t + 1 << " threads";
+  }
+  EXPECT_LT((Kx[0] - A * v).norm(), 1e-13 * (A * v).norm());
 }
 
 // The integrator's fused products with K and C (one pass over their shared pattern)
