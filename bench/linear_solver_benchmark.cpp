@@ -22,6 +22,7 @@
 #include "groove/geometry/parameter.hpp"
 #include "groove/solver/block.hpp"
 #include "groove/solver/schur_factor.hpp"
+#include "iteration_matrix.hpp"
 
 using namespace groove;
 using SpMat = Eigen::SparseMatrix<double>;
@@ -70,12 +71,8 @@ int main(int argc, char** argv) {
       return 2;
     }
     const BlockModel b(std::move(mesh), g, Material{}, Friction{}, Loading{});
-    const auto& mat = b.bulk().material();
-    const double d = 0.05 * mat.etaT() / mat.E1();
     const int n = b.numDofs();
-    SpMat Md(n, n);
-    for (int i = 0; i < n; ++i) Md.insert(i, i) = b.mass()[i];
-    const SpMat A = Md + d * b.bulk().viscosity() + d * d * b.bulk().stiffness();
+    const SpMat A = iterationMatrix(b);
     // dof classes as the integrator sets them: known, bulk, tangential contact, contact z
     std::vector<char> kind(n, 'b');
     for (int i = 0; i < n; ++i)

@@ -18,6 +18,7 @@
 #include "groove/geometry/generator.hpp"
 #include "groove/solver/block.hpp"
 #include "groove/solver/schur_factor.hpp"
+#include "iteration_matrix.hpp"
 
 using namespace groove;
 using SpMat = Eigen::SparseMatrix<double>;
@@ -49,12 +50,8 @@ int main(int argc, char** argv) {
     mo.dx = 1.0 / div;
     mo.half = true;
     const BlockModel b(generateMesh(g, mo), g, Material{}, Friction{}, Loading{});
-    const auto& mat = b.bulk().material();
-    const double d = 0.05 * mat.etaT() / mat.E1();
     const int n = b.numDofs();
-    SpMat Md(n, n);
-    for (int i = 0; i < n; ++i) Md.insert(i, i) = b.mass()[i];
-    const SpMat A = Md + d * b.bulk().viscosity() + d * d * b.bulk().stiffness();
+    const SpMat A = iterationMatrix(b);
     // bulk first, then the contact face (as the integrator orders them); known dofs out
     std::vector<char> face(n, 0);
     for (int node : b.contact().nodes)
