@@ -40,7 +40,8 @@ inline bool samePattern(const Eigen::SparseMatrix<double>& A, const Eigen::Spars
 /// A x and B x for symmetric A, B of the same compressed pattern, in one pass over it
 /// (column j is row j), with two partial sums per row: one chain of dependent
 /// additions was what the product cost. Rows are shared out among the OpenMP
-/// threads; each is summed by one of them in the same order for any thread count.
+/// threads (from 4,096 rows; H/8's 4,133: 0.122 -> 0.055 ms on 2); each is summed by
+/// one of them in the same order for any thread count.
 inline void symmetricProducts(const Eigen::SparseMatrix<double>& A, const Eigen::SparseMatrix<double>& B,
                               const Eigen::VectorXd& x, Eigen::VectorXd& Ax, Eigen::VectorXd& Bx) {
   const int n = int(A.outerSize());

@@ -143,7 +143,7 @@ TEST(DenseLU, FloatLUConvergesChordStepsToTheDoubleSolution) {
 // LU and of the fused products (rows shared out among the threads) the same on 1, 2
 // and 3 threads: the cuts are fixed by the sizes, never by the thread count.
 TEST(DenseLU, BlockedLUIsAccurateAndTheSameOnAnyThreadCount) {
-  const int n = 700;  // 11 panels, the first three cut in two
+  const int n = 700;  // 11 panels, the first two cut in two (636 and 572 columns right of them)
   Eigen::MatrixXd J(n, n);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) J(i, j) = std::cos(0.37 * i * j + 0.1 * j) + (i == j ? 3.0 : 0.0);
