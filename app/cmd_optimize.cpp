@@ -4,6 +4,9 @@
 // (optimize/verify.hpp), every FEM run through the sweep cache.
 #include <unistd.h>
 
+#include <condition_variable>
+#include <mutex>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -18,7 +21,11 @@
 #include "groove/geometry/msh_io.hpp"
 #include "groove/geometry/parameter.hpp"
 #include "groove/optimize/verify.hpp"
+#include "case_progress.hpp"
+#include "groove/solver/run_scheduler.hpp"
+#include "stop_signals.hpp"
 #include "sweep.hpp"
+#include "threads.hpp"
 
 #ifndef GROOVE_SOURCE_DIR
 #define GROOVE_SOURCE_DIR ""
@@ -76,11 +83,13 @@ class OptimizeCommand : public Command {
     r.add("output", "mesh-out", &mesh_out_, "mesh of the design (.msh; empty: none)");
     r.add("output", "plot", &plot_, "F_T/F_N trace of the verifying run (PNG; empty: none)");
     r.addFlag("output", "json", &json_, "print the design JSON on stdout");
+    addThreadsOption(cmd, threads_);
   }
 
   int run() override {
     // 1. Validate everything before any work.
     reg_->applyConfig();
+    applyThreads(threads_);
     p_.objective = parseSecondary(objective_);
     require("L", p_.block.L, positive());  // the block first: the bounds below refer to it
     require("W", p_.block.W, positive());
@@ -135,47 +144,28 @@ class OptimizeCommand : public Command {
     bool converged = false;
     std::string message;
     if (verify_) {
-      RunCache cache(cache_dir_);
-      fs::create_directories(cache_dir_);
-      int k = 0;
-      auto evaluate = [&](const GrooveDesign& g) {
-        ++k;
-        say("FEM evaluation " + std::to_string(k) + ": n_x " + std::to_string(g.nx) + ", l_g " +
-            num(g.grooveWidth()).substr(0, 8) + ", d " + num(g.depth).substr(0, 8) + " ...");
-        const CaseResult r = cache.run(caseFor(g));
-        FemPoint f;
-        f.design = g;
-        f.mu_fem = r.periodic || r.cycles > 0 ? r.mu_M : NAN;
-        f.periodic = r.periodic;
-        f.run_file = r.run_file;
-        f.status = r.status + (r.message.empty() ? "" : ": " + r.message);
-        say("  mu_M (FEM) " + num(f.mu_fem).substr(0, 8) + " (" + r.status + ", " +
-            num(r.wall_s).substr(0, 6) + " s)");
-        return f;
-      };
-      const VerifyResult v = verifyDesign(p_, evaluate, vo_);
+      // SIGINT / SIGTERM: the running FEM cases stop with their checkpoints and the
+      // same command continues (finished runs come from the cache, the others resume).
+      StopSignals signals;
+      const VerifyResult v = verifyWithFem();
       chosen = v.design;
       fem = v.fem;
       history = v.history;
       converged = v.converged;
       message = v.message;
+      j["rounds"] = v.rounds;
+      if (StopSignals::received()) {
+        std::fprintf(stderr, "groove optimize: interrupted; the same command continues it (FEM runs "
+                     "cached or checkpointed in %s)\n", cache_dir_.c_str());
+        return 128 + StopSignals::received();
+      }
       if (history.empty() || !std::isfinite(fem.mu_fem)) {
         std::cerr << "groove optimize: " << message << "\n";
         return kExitFailure;
       }
-      if (error_dx_ > 0) {
-        // The error bar: the chosen design on the second mesh, Richardson with
-        // order 1 (the convergence study's conservative assumption).
-        say("FEM error estimate: the design again at dx = " + num(error_dx_).substr(0, 8));
-        CaseInputs c = caseFor(chosen.design);
-        c["dx"] = num(error_dx_);
-        const CaseResult r = cache.run(c);
-        const double ratio = std::max(dx_, error_dx_) / std::min(dx_, error_dx_);
-        const double f = error_dx_ > dx_ ? 1.0 / (ratio - 1.0) : ratio / (ratio - 1.0);
-        fem.mu_error = f * std::abs(fem.mu_fem - r.mu_M);
-        j["fem_error"] = {{"dx_second", error_dx_}, {"mu_M_second", orNull(r.mu_M)},
-                          {"order", 1}, {"run_file", r.run_file}};
-      }
+      if (std::isfinite(fem.mu_error) || !fem.error_run_file.empty())
+        j["fem_error"] = {{"dx_second", error_dx_}, {"mu_M_second", orNull(fem.mu_second)},
+                          {"order", 1}, {"run_file", fem.error_run_file}};
     }
     const GrooveDesign& g = chosen.design;
     j["design"] = {{"nx", g.nx}, {"phi", g.phi}, {"groove_width", g.grooveWidth()},
@@ -242,6 +232,100 @@ class OptimizeCommand : public Command {
     if (!json_ || isatty(STDERR_FILENO)) std::fprintf(stderr, "%s\n", s.c_str());
   }
 
+  // The FEM side of the closed loop: every run through the cache, the runs of a
+  // round side by side within the thread budget, one progress line per running run.
+  VerifyResult verifyWithFem() const {
+    RunCache cache(cache_dir_);
+    fs::create_directories(cache_dir_);
+    CaseProgress progress("optimize", json_ && !isatty(STDERR_FILENO));
+    const RunScheduler scheduler;
+    int proposals = 0;
+    auto label = [&](const GrooveDesign& g) {
+      const std::string l = "evaluation " + std::to_string(++proposals);
+      progress.say(l + ": n_x " + std::to_string(g.nx) + ", l_g " + num(g.grooveWidth()).substr(0, 8) +
+                   ", d " + num(g.depth).substr(0, 8) + " ...");
+      return l;
+    };
+    auto runCase = [&](const CaseInputs& c, const std::string& l) {
+      const CaseResult r = cache.run(c, &progress.observer(l));
+      progress.finish(l);
+      progress.say(l + ": mu_M (FEM) " + num(r.mu_M).substr(0, 8) + " (" + r.status + ", " +
+                   num(r.wall_s).substr(0, 6) + " s)");
+      return r;
+    };
+    auto point = [](const GrooveDesign& g, const CaseResult& r) {
+      FemPoint f;
+      f.design = g;
+      f.mu_fem = r.periodic || r.cycles > 0 ? r.mu_M : NAN;
+      f.periodic = r.periodic;
+      f.run_file = r.run_file;
+      f.status = r.status + (r.message.empty() ? "" : ": " + r.message);
+      return f;
+    };
+    // The error bar: the design on the error mesh, Richardson with order 1 (the
+    // convergence study's conservative assumption).
+    auto errorMesh = [&](const GrooveDesign& g) {
+      CaseInputs c = caseFor(g);
+      c["dx"] = num(error_dx_);
+      return c;
+    };
+    auto setErrorBar = [&](FemPoint& f, const CaseResult& r) {
+      const double ratio = std::max(dx_, error_dx_) / std::min(dx_, error_dx_);
+      const double factor = error_dx_ > dx_ ? 1.0 / (ratio - 1.0) : ratio / (ratio - 1.0);
+      f.mu_second = r.mu_M;
+      f.mu_error = factor * std::abs(f.mu_fem - r.mu_M);
+      f.error_run_file = r.run_file;
+    };
+    // A round's tasks: the proposals, then their error-mesh runs. In a round of one
+    // (corrected, likely to land) proposal its error run starts beside it on the
+    // otherwise idle thread and is stopped if the proposal misses; in a round of
+    // several, an error run waits for its proposal and runs only if it landed (a
+    // run beside the others would slow them for a likely miss).
+    enum class Outcome { Running, Landed, Missed };
+    FemEvaluator fem;
+    fem.evaluate = [&](const std::vector<GrooveDesign>& gs, const std::function<bool(double)>& keep) {
+      const int n = int(gs.size());
+      const bool speculate = n == 1;
+      std::vector<FemPoint> pts(gs.size());
+      std::vector<std::string> labels, error_labels;
+      std::vector<Outcome> outcome(gs.size(), Outcome::Running);
+      for (const auto& g : gs) {
+        labels.push_back(label(g));
+        error_labels.push_back(labels.back() + " (error mesh dx " + num(error_dx_).substr(0, 6) + ")");
+      }
+      std::vector<CaseResult> errors(gs.size());
+      std::mutex decide;  // an outcome and the cancel of its error run, as one step
+      std::condition_variable decided;
+      scheduler.run(error_dx_ > 0 ? 2 * n : n, [&](int t) {
+        const std::size_t i = std::size_t(t % n);
+        CaseProgress::Observer& error_run = progress.observer(error_labels[i]);
+        if (t < n) {
+          pts[i] = point(gs[i], runCase(caseFor(gs[i]), labels[i]));
+          std::lock_guard<std::mutex> lock(decide);
+          outcome[i] = keep(pts[i].mu_fem) ? Outcome::Landed : Outcome::Missed;
+          if (outcome[i] == Outcome::Missed) error_run.cancel();
+          decided.notify_all();
+          return;
+        }
+        {
+          std::unique_lock<std::mutex> lock(decide);
+          if (!speculate) decided.wait(lock, [&] { return outcome[i] != Outcome::Running; });
+          if (outcome[i] == Outcome::Missed) return;
+        }
+        errors[i] = runCase(errorMesh(gs[i]), error_labels[i]);
+      });
+      for (std::size_t i = 0; i < gs.size(); ++i)
+        if (outcome[i] == Outcome::Landed && errors[i].status != "interrupted" && !errors[i].run_file.empty())
+          setErrorBar(pts[i], errors[i]);
+      return pts;
+    };
+    if (error_dx_ > 0)
+      fem.errorBar = [&](FemPoint& f) {
+        setErrorBar(f, runCase(errorMesh(f.design), "error bar (dx " + num(error_dx_).substr(0, 6) + ")"));
+      };
+    return verifyDesign(p_, fem, vo_);
+  }
+
   static double readAlpha(const std::string& path) {
     std::ifstream f(path);
     require("calibration", bool(f), "cannot read '" + path + "'");
@@ -284,7 +368,7 @@ class OptimizeCommand : public Command {
   // The simulate default mesh (dx = H/12 graded by 1.2 up to H/4: within 2% of the
   // finest mesh on the flat block) and its error bar from the same family at H/16.
   double dx_ = 1.0 / 12.0, error_dx_ = 1.0 / 16.0, grading_ = 1.2, dx_max_ = 0.25;
-  int cycles_ = 8;
+  int cycles_ = 8, threads_ = 0;
   bool verify_ = false, json_ = false;
 };
 

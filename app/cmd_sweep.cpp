@@ -1,8 +1,10 @@
 // groove sweep --config SWEEP.toml: a grid, a list or a Latin hypercube of
 // `groove simulate` cases; one run file per case plus an index (CSV and HDF5).
 // Finished cases are cached (sweep.hpp), so a killed sweep started again runs
-// only what is missing. Under mpirun, rank 0 hands cases out to the other ranks
-// as they become free (master-worker); without MPI the cases run in turn.
+// only what is missing. Without MPI the cases run side by side in this process
+// (--jobs, each on its share of the threads: the same digits as one at a time);
+// under mpirun, rank 0 hands cases out to the other ranks as they become free
+// (master-worker).
 //
 //   [sweep]  mode = "grid" | "list" | "lhs", out = "DIR", samples = N, seed = S
 //   [base]   simulate parameters shared by every case (dx = 0.0833, cycles = 6, ...)
@@ -30,7 +32,11 @@
 #include "command.hpp"
 #include "common.hpp"
 #include "groove/geometry/parameter.hpp"
+#include "case_progress.hpp"
+#include "groove/solver/run_scheduler.hpp"
+#include "stop_signals.hpp"
 #include "sweep.hpp"
+#include "threads.hpp"
 
 namespace groove::app {
 namespace {
@@ -170,10 +176,19 @@ class SweepCommand : public Command {
     cmd.add_option("--shard", shard_,
                    "K/N: run only the cases i with i mod N = K (Slurm job arrays); a final "
                    "sweep without --shard then finds them all cached and writes the index");
+    cmd.add_option("--jobs", jobs_,
+                   "cases run side by side in this process, each on its share of the threads "
+                   "(0: one per thread; under mpirun each rank runs one case at a time)")
+        ->check(CLI::Range(0, 4096));
+    addThreadsOption(cmd, threads_);
     cmd.add_flag("--json", json_, "print the index as one JSON object on stdout");
   }
 
   int run() override {
+    applyThreads(threads_);
+    // SIGINT / SIGTERM: every running case stops with its checkpoint, no new case
+    // starts, and the same command continues the sweep (on every rank under MPI).
+    StopSignals signals;
     int rank = 0, size = 1;
 #ifdef GROOVE_HAVE_MPI
     const bool mpi = launchedByMpirun();
@@ -228,31 +243,37 @@ class SweepCommand : public Command {
     fs::create_directories(dir / "runs");
     std::vector<CaseResult> results(s.cases.size());
     const auto t0 = std::chrono::steady_clock::now();
+    CaseProgress progress(size > 1 ? "sweep [rank " + std::to_string(rank) + "]" : "sweep", false);
     auto runCase = [&](std::size_t i) {
-      results[i] = cache.run(s.cases[i]);
-      std::fprintf(stderr, "[rank %d] case %zu/%zu %s: %s mu_M %.6g S_c %.4g%s%s\n", rank, i + 1,
-                   s.cases.size(), keys[i].c_str(), results[i].status.c_str(), results[i].mu_M,
-                   results[i].S_c, results[i].message.empty() ? "" : " -- ",
-                   results[i].message.c_str());
+      if (StopSignals::received()) {  // stopping: the case waits for the next start
+        results[i] = CaseResult{keys[i], "", "interrupted", "not started", NAN, NAN, 0, 0, 0};
+        return;
+      }
+      const std::string label = "case " + std::to_string(i + 1) + "/" + std::to_string(s.cases.size());
+      results[i] = cache.run(s.cases[i], &progress.observer(label));
+      progress.finish(label);
+      progress.say(label + " " + keys[i] + ": " + results[i].status + " mu_M " + shortest(results[i].mu_M) +
+                   " S_c " + shortest(results[i].S_c) +
+                   (results[i].message.empty() ? "" : " -- " + results[i].message));
     };
-    if (shard_n > 1) {
-      for (std::size_t i = shard_k; i < s.cases.size(); i += shard_n) {
-        runCase(i);
-        if (results[i].status == "interrupted") return 130;
-      }
-      return 0;  // the index is the unsharded sweep's job
-    }
+    auto interrupted = [&] {
+      if (!StopSignals::received() &&
+          std::none_of(results.begin(), results.end(), [](const CaseResult& r) { return r.status == "interrupted"; }))
+        return 0;
+      std::fprintf(stderr, "sweep: interrupted; the same command continues it\n");
+      return 128 + (StopSignals::received() ? StopSignals::received() : 2);
+    };
     if (size == 1) {
-      for (std::size_t i = 0; i < s.cases.size(); ++i) {
-        runCase(i);
-        if (results[i].status == "interrupted") {  // SIGINT / SIGTERM: stop, start again to go on
-          std::fprintf(stderr, "sweep: interrupted; the same command continues it\n");
-          return 130;
-        }
-      }
+      std::vector<std::size_t> mine;  // every case, or the shard's
+      for (std::size_t i = shard_k; i < s.cases.size(); i += shard_n) mine.push_back(i);
+      const RunScheduler scheduler;
+      scheduler.run(int(mine.size()), [&](int k) { runCase(mine[std::size_t(k)]); }, jobs_);
+      if (const int status = interrupted()) return status;
+      if (shard_n > 1) return 0;  // the index is the unsharded sweep's job
     } else {
 #ifdef GROOVE_HAVE_MPI
       masterWorker(rank, size, s.cases.size(), runCase);
+      if (const int status = interrupted()) return status;
 #endif
     }
     if (rank != 0) return 0;
@@ -287,8 +308,9 @@ class SweepCommand : public Command {
   static nlohmann::json nan2null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 #ifdef GROOVE_HAVE_MPI
-  // Rank 0 answers each free worker with the next case index (-1: stop). It
-  // polls instead of blocking so that it does not spin a core.
+  // Rank 0 answers each free worker with the next case index (-1: stop; also
+  // once a signal came, so that every rank ends cleanly). It polls instead of
+  // blocking so that it does not spin a core.
   template <typename F>
   static void masterWorker(int rank, int size, std::size_t n, F&& runCase) {
     enum { kReady = 1, kWork = 2 };
@@ -304,7 +326,7 @@ class SweepCommand : public Command {
           MPI_Test(&req, &flag, &st);
           if (!flag) std::this_thread::sleep_for(std::chrono::milliseconds(5));
         }
-        int job = next < n ? int(next++) : -1;
+        int job = next < n && !StopSignals::received() ? int(next++) : -1;
         if (job < 0) ++stopped;
         MPI_Send(&job, 1, MPI_INT, st.MPI_SOURCE, kWork, MPI_COMM_WORLD);
       }
@@ -364,6 +386,7 @@ class SweepCommand : public Command {
   }
 
   std::string config_, out_, shard_;
+  int jobs_ = 0, threads_ = 0;
   bool dry_ = false, json_ = false;
 };
 

@@ -12,6 +12,8 @@
 #include <string>
 
 #include "command.hpp"
+#include "common.hpp"
+#include "threads.hpp"
 
 namespace {
 // CHOLMOD's supernodal factorization asks OpenMP for 4 threads in its assembly
@@ -20,15 +22,18 @@ namespace {
 // for them and slow every thread (measured, H/8 run on one thread of a 2-core
 // machine: 14.7 s, 13.3 s with the limit; the same digits). So the process
 // starts itself again, once, with the limit set to its thread count.
-void limitOpenMPThreads(char** argv) {
+// --threads N stands for OMP_NUM_THREADS = N (and so for the limit).
+void limitOpenMPThreads(int argc, char** argv) {
+  const int given = groove::app::threadsFromArgs(argc, argv);
+  if (given > 0) setenv("OMP_NUM_THREADS", std::to_string(given).c_str(), 1);
   if (std::getenv("OMP_THREAD_LIMIT")) return;
-  const std::string n = std::to_string(omp_get_max_threads());
+  const std::string n = std::to_string(given > 0 ? given : omp_get_max_threads());
   setenv("OMP_THREAD_LIMIT", n.c_str(), 1);
   execv("/proc/self/exe", argv);  // where that fails, run without the limit
 }
 }  // namespace
 
 int main(int argc, char** argv) {
-  limitOpenMPThreads(argv);
+  limitOpenMPThreads(argc, argv);
   return groove::app::runGroove(argc, argv);
 }

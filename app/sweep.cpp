@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "command.hpp"
+#include "simulate_command.hpp"
 #include "groove/geometry/parameter.hpp"
 
 namespace groove::app {
@@ -53,9 +54,9 @@ std::string canonicalInputs(const AttributeMap& resolved) {
 
 namespace {
 // A simulate command parsed from the case's flags (CLI11 wants them reversed).
-std::unique_ptr<Command> parsedSimulate(CLI::App& app, const CaseInputs& c, const std::string& out,
-                                        bool resume = false) {
-  auto cmd = makeSimulateCommand();
+std::unique_ptr<SimulateCommand> parsedSimulate(CLI::App& app, const CaseInputs& c, const std::string& out,
+                                                bool resume = false) {
+  auto cmd = std::make_unique<SimulateCommand>();
   cmd->setup(app);
   std::vector<std::string> args;
   for (const auto& [k, v] : c) {
@@ -115,7 +116,7 @@ std::optional<CaseResult> RunCache::lookup(const std::string& key) const {
   }
 }
 
-CaseResult RunCache::run(const CaseInputs& c, bool quiet) const {
+CaseResult RunCache::run(const CaseInputs& c, RunObserver* observer) const {
   fs::create_directories(fs::path(dir_) / "runs");
   const std::string k = key(c);
   if (auto hit = lookup(k)) return *hit;
@@ -123,36 +124,36 @@ CaseResult RunCache::run(const CaseInputs& c, bool quiet) const {
   // A case killed or interrupted earlier continues from its checkpoint.
   const bool resume = fs::exists(path + ".ckpt");
   CLI::App app;
-  std::unique_ptr<Command> cmd;
+  std::unique_ptr<SimulateCommand> cmd;
   try {
     cmd = parsedSimulate(app, c, path, resume);
     cmd->resolve();
   } catch (const ParameterError&) {
     if (!resume) throw;
     fs::remove(path + ".ckpt");  // of another code version: start afresh
-    return run(c, quiet);
+    return run(c, observer);
   }
-  cmd->setQuiet(quiet);
   CaseResult r;
   r.key = k;
   r.run_file = path;
-  int status = 0;
+  RunResult done;
   try {
-    status = cmd->run();
+    done = simulate(cmd->spec(), observer);
   } catch (const std::exception& e) {
     r.status = "failed";
     r.message = e.what();
     return r;
   }
-  if (status > 128) {  // SIGINT / SIGTERM: the checkpoint is written, the sweep stops
+  if (done.interrupted || done.stopped_before_push) {  // the checkpoint is written, the case stops
     r.status = "interrupted";
-    r.message = "interrupted (checkpoint " + path + ".ckpt)";
+    r.message = done.stopped_before_push ? "interrupted before its push started"
+                                         : "interrupted (checkpoint " + path + ".ckpt)";
     return r;
   }
-  if (auto done = lookup(k)) {
-    r = *done;
-    r.status = status == 0 ? "done" : "failed";
-    if (status != 0) r.message = "the run diverged (see its run file)";
+  if (auto finished = lookup(k)) {
+    r = *finished;
+    r.status = done.diverged ? "failed" : "done";
+    if (done.diverged) r.message = "the run diverged (see its run file)";
   } else {
     r.status = "failed";
     r.message = "no run file written";

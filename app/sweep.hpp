@@ -1,6 +1,6 @@
 #pragma once
-// Sweeps: a set of `groove simulate` cases, each run in this process (one FEM
-// per process, OpenMP inside), with a cache of finished run files keyed by a
+// Sweeps: a set of `groove simulate` cases, run in this process (side by side
+// through the library's RunScheduler, or one per rank under MPI), with a cache of finished run files keyed by a
 // hash of the resolved inputs and the code version. Used by `groove sweep` and
 // by `groove optimize --verify`, so every FEM evaluation goes through the cache.
 #include <map>
@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "groove/solver/run.hpp"
 #include "groove/solver/run_file.hpp"
 
 namespace groove::app {
@@ -33,8 +34,10 @@ class RunCache {
   std::string key(const CaseInputs& c) const;
   /// The cached result, when the case's run file exists and is complete.
   std::optional<CaseResult> lookup(const std::string& key) const;
-  /// Runs the case unless cached; a failed case is reported, not thrown.
-  CaseResult run(const CaseInputs& c, bool quiet = true) const;
+  /// Runs the case unless cached (the observer sees its progress and may stop it:
+  /// status "interrupted", its checkpoint kept for the next call); a failed case
+  /// is reported, not thrown. Safe to call from several threads at once.
+  CaseResult run(const CaseInputs& c, RunObserver* observer = nullptr) const;
   const std::string& dir() const { return dir_; }
 
  private:

@@ -33,14 +33,15 @@ void quietHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 
 // Object creation properties without modification times: the same run gives the
 // same bytes (HDF5 stamps every object with its creation time by default).
+// Made once (thread-safe statics: concurrent runs write their files side by side).
 hid_t untimed(hid_t cls) {
-  static hid_t group = -1, dataset = -1;
-  hid_t& p = cls == H5P_GROUP_CREATE ? group : dataset;
-  if (p < 0) {
-    p = H5Pcreate(cls);
+  auto make = [](hid_t c) {
+    const hid_t p = H5Pcreate(c);
     H5Pset_obj_track_times(p, false);
-  }
-  return p;
+    return p;
+  };
+  static const hid_t group = make(H5P_GROUP_CREATE), dataset = make(H5P_DATASET_CREATE);
+  return cls == H5P_GROUP_CREATE ? group : dataset;
 }
 
 void writeAttribute(hid_t obj, const std::string& name, const Attribute& a) {

@@ -163,19 +163,19 @@ SimulationResult runStickSlip(const BlockModel& block, Integrator& in,
     // numbers with and without checkpoints.
     if (res.steps % in.boundarySteps() == 0) {
       in.checkpointBoundary();
-      if (!opt.checkpoint_path.empty()) {
-        const bool stop = opt.stop_request && *opt.stop_request;
-        const auto now = clock::now();
-        if (stop || (opt.checkpoint_every_s > 0 &&
-                     std::chrono::duration<double>(now - last_checkpoint).count() >= opt.checkpoint_every_s)) {
-          checkpoint();
-          last_checkpoint = now;
-        }
-        if (stop) {
-          res.interrupted = true;
-          res.stop_reason = "interrupted at step " + std::to_string(res.steps) + " (checkpoint written)";
-          break;
-        }
+      const bool stop = opt.stop_requested && opt.stop_requested();
+      const bool keep = !opt.checkpoint_path.empty();
+      const auto now = clock::now();
+      if (keep && (stop || (opt.checkpoint_every_s > 0 &&
+                            std::chrono::duration<double>(now - last_checkpoint).count() >= opt.checkpoint_every_s))) {
+        checkpoint();
+        last_checkpoint = now;
+      }
+      if (stop) {
+        res.interrupted = true;
+        res.stop_reason = "interrupted at step " + std::to_string(res.steps) +
+                          (keep ? " (checkpoint written)" : " (no checkpoint file)");
+        break;
       }
     }
   }

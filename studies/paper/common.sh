@@ -7,7 +7,9 @@
 #   OUT       where runs, indices and PNGs go (default out/studies)
 #   CYCLES    bulk slips per run at most     (default 8)
 #   QUICK=1   a smoke run on tiny meshes (the ctest uses it): few cases, H/4
-#   RANKS     MPI ranks per sweep (default 1: in turn; 3 = two workers on two cores)
+#   THREADS   threads for each sweep (default: every core); its cases run side by side
+#   JOBS      cases at once (default 0: one per thread; the same digits as one at a time)
+#   RANKS     MPI ranks per sweep instead (default 1: no MPI)
 # Every run goes through `groove sweep`, so a study started again reuses every
 # finished run (the cache key is every resolved input plus the code version).
 set -euo pipefail
@@ -22,7 +24,8 @@ CYCLES="${CYCLES:-8}"
 QUICK="${QUICK:-0}"
 PY="${PYTHON:-/usr/bin/python3}"
 HERE="$ROOT/studies/paper"
-export OMP_NUM_THREADS="${OMP_NUM_THREADS:-1}"
+THREADS="${THREADS:-$(nproc)}"
+JOBS="${JOBS:-0}"
 if [ "$QUICK" = 1 ]; then DX=0.25; FINE_DX=0.1666666666666667; GRADING=1; CYCLES=3; fi
 [ -x "$GROOVE" ] || { echo "studies: no groove executable at $GROOVE (build first, or set GROOVE)" >&2; exit 2; }
 mkdir -p "$OUT"
@@ -41,9 +44,10 @@ sweep() {
   local t0=$SECONDS
   if [ "${RANKS:-1}" -gt 1 ]; then
     local root=(); [ "$(id -u)" = 0 ] && root=(--allow-run-as-root)
-    mpirun "${root[@]}" --oversubscribe -n "$RANKS" "$GROOVE" sweep --config "$OUT/$name.toml" --out "$OUT/$name" > /dev/null
+    OMP_NUM_THREADS=1 mpirun "${root[@]}" --oversubscribe -x OMP_NUM_THREADS -n "$RANKS" "$GROOVE" sweep \
+      --config "$OUT/$name.toml" --out "$OUT/$name" > /dev/null
   else
-    "$GROOVE" sweep --config "$OUT/$name.toml" --out "$OUT/$name" > /dev/null
+    "$GROOVE" sweep --config "$OUT/$name.toml" --out "$OUT/$name" --threads "$THREADS" --jobs "$JOBS" > /dev/null
   fi
-  echo "$name $((SECONDS - t0)) s (threads $OMP_NUM_THREADS, ranks ${RANKS:-1}, $(date -u +%FT%TZ))" >> "$OUT/wall_times.txt"
+  echo "$name $((SECONDS - t0)) s (threads $THREADS, jobs $JOBS, ranks ${RANKS:-1}, $(date -u +%FT%TZ))" >> "$OUT/wall_times.txt"
 }

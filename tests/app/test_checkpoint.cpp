@@ -29,34 +29,6 @@ double summary(const fs::path& f, const char* name) {
   return std::get<double>(groove::readAttribute(f.string(), "/summary", name));
 }
 
-// Starts `groove ARGS` in dir without waiting (its stderr in dir/spawn.log); returns its pid.
-pid_t spawn(const fs::path& dir, const std::string& args) {
-  const std::string cmd =
-      "cd '" + dir.string() + "' && exec '" GROOVE_BINARY "' " + args + " >/dev/null 2>spawn.log";
-  const pid_t pid = fork();
-  if (pid == 0) {
-    execl("/bin/sh", "sh", "-c", cmd.c_str(), (char*)nullptr);
-    _exit(127);
-  }
-  return pid;
-}
-
-// Returns once the spawned run's stderr shows one of `texts` and then `ms` more
-// milliseconds.
-void waitFor(const fs::path& dir, std::initializer_list<const char*> texts, int ms) {
-  const auto t0 = std::chrono::steady_clock::now();
-  auto seen = [&] {
-    std::ifstream log(dir / "spawn.log");
-    const std::string got((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
-    for (const char* t : texts)
-      if (got.find(t) != std::string::npos) return true;
-    return false;
-  };
-  while (!seen() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  std::this_thread::sleep_for(std::chrono::milliseconds(ms));
-}
-
 // Returns once the spawned run steps (it has named its integrator on stderr; stepping
 // follows within microseconds) and then `ms` more milliseconds: a signal sent at a
 // fixed time after the start raced the meshing and relaxation (where a signal ends
@@ -228,12 +200,13 @@ TEST_F(Cli, ExplicitRunResumesExactly) {
 
 TEST_F(Cli, ErrorEstimateResumesItsSecondMesh) {
   // dx 0.375: its coarser partner would be too coarse, so the second mesh is the finer
-  // dx 0.25, the longer run (about 1.5 s), which SIGTERM interrupts.
+  // dx 0.25, the longer run (about 1.5 s), which SIGTERM interrupts; on one thread it
+  // runs after the first mesh, on two beside it.
   const std::string est = "simulate --phi 0 --dx 0.375 --cycles 3 --error-estimate --checkpoint-every 0";
   const Result ref = run(est + " --out ref.h5");
   ASSERT_EQ(ref.status, 0) << ref.err;
   const pid_t pid = spawn(dir_, est + " --out run.h5");
-  waitFor(dir_, {"error estimate: the same run"}, 300);
+  waitFor(dir_, {"[error-estimate mesh] implicit TR-BDF2"}, 300);
   kill(pid, SIGTERM);
   int status = 0;
   waitpid(pid, &status, 0);

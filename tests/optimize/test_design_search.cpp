@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <functional>
 
 #include "groove/geometry/parameter.hpp"
 #include "groove/optimize/design_search.hpp"
@@ -146,6 +147,37 @@ TEST(DesignSearch, BadBoundsNameTheParameter) {
   EXPECT_THROW(parseSecondary("cheapest"), ParameterError);
 }
 
+// A synthetic "FEM" for the closed loop: a known function of the reduced model's
+// mu_M, with an error bar that the keep predicate decides on, as the command's
+// evaluator does; it records what each round asked for.
+struct SyntheticFem {
+  SyntheticFem(const DesignProblem& problem, std::function<double(double)> fem) : p(problem), f(std::move(fem)) {}
+  const DesignProblem& p;
+  std::function<double(double)> f;
+  std::vector<std::size_t> round_sizes;
+  int error_runs = 0;
+  FemEvaluator evaluator(bool error_bars) {
+    FemEvaluator e;
+    e.evaluate = [this, error_bars](const std::vector<GrooveDesign>& gs, const std::function<bool(double)>& keep) {
+      round_sizes.push_back(gs.size());
+      std::vector<FemPoint> pts;
+      for (const auto& g : gs) {
+        FemPoint pt;
+        pt.design = g;
+        pt.mu_fem = f(reducedMuM(p, g));
+        pt.status = "done";
+        if (error_bars && keep(pt.mu_fem)) {
+          ++error_runs;
+          pt.mu_error = 1e-3;
+        }
+        pts.push_back(pt);
+      }
+      return pts;
+    };
+    return e;
+  }
+};
+
 // The closed loop against a synthetic "FEM" whose mu_M is a known affine (and a
 // curved) function of the reduced model's: it must land within the tolerance.
 TEST(VerifyLoop, CorrectsAnAffineAndACurvedDiscrepancy) {
@@ -153,40 +185,82 @@ TEST(VerifyLoop, CorrectsAnAffineAndACurvedDiscrepancy) {
   VerifyOptions o;
   o.tol = 1e-4;
   o.max_evaluations = 8;
-  for (int kind = 0; kind < 2; ++kind) {
-    int calls = 0;
-    auto fem = [&](const GrooveDesign& g) {
-      ++calls;
-      const double m = reducedMuM(p, g);
-      FemPoint f;
-      f.design = g;
-      f.mu_fem = kind == 0 ? 0.05 + 0.95 * m : 0.02 + m + 2.0 * (m - 0.2) * (m - 0.2);
-      f.status = "done";
-      return f;
-    };
-    const VerifyResult v = verifyDesign(p, fem, o);
+  const std::function<double(double)> kinds[] = {[](double m) { return 0.05 + 0.95 * m; },
+                                                 [](double m) { return 0.02 + m + 2.0 * (m - 0.2) * (m - 0.2); }};
+  for (const auto& kind : kinds) {
+    SyntheticFem fem{p, kind};
+    const VerifyResult v = verifyDesign(p, fem.evaluator(true), o);
     EXPECT_TRUE(v.converged) << v.message;
     EXPECT_NEAR(v.fem.mu_fem, p.target, o.tol);
-    EXPECT_EQ(int(v.history.size()), calls);
-    EXPECT_LE(calls, 5);
-    // The design returned is the one its FEM value belongs to.
-    EXPECT_NEAR(fem(v.design.design).mu_fem, v.fem.mu_fem, 1e-12);
+    EXPECT_LE(v.history.size(), 5u);
+    // Round 1 brackets with two proposals, every later round has one.
+    ASSERT_GE(fem.round_sizes.size(), 1u);
+    EXPECT_EQ(fem.round_sizes[0], 2u);
+    for (std::size_t k = 1; k < fem.round_sizes.size(); ++k) EXPECT_EQ(fem.round_sizes[k], 1u);
+    EXPECT_EQ(v.rounds, int(fem.round_sizes.size()));
+    // The design returned is the one its FEM value belongs to, with its error bar,
+    // and no error run was kept for a proposal that missed.
+    EXPECT_NEAR(kind(reducedMuM(p, v.design.design)), v.fem.mu_fem, 1e-12);
+    EXPECT_EQ(v.fem.mu_error, 1e-3);
+    EXPECT_EQ(fem.error_runs, 1);
   }
+}
+
+// The first round's pair brackets the corrected target for an offset in its range,
+// so the affine case lands after one correction.
+TEST(VerifyLoop, TheFirstRoundBracketsSoOneCorrectionLands) {
+  const DesignProblem p = problem(0.27, Secondary::Contact);
+  VerifyOptions o;  // tol 0.005
+  SyntheticFem fem{p, [](double m) { return 0.07 + 0.9 * m; }};
+  const VerifyResult v = verifyDesign(p, fem.evaluator(true), o);
+  EXPECT_TRUE(v.converged) << v.message;
+  EXPECT_EQ(v.rounds, 2);
+  EXPECT_EQ(v.history.size(), 3u);
+}
+
+// Where the FEM value is flat over neighbouring designs (the design search changes
+// n_x there, which the reduced model cannot see; seen on the default mesh at 0.2752
+// for reduced targets 0.206 and 0.21), the secant through the two nearest points
+// is flat and points back at a target tried before; the one across the target lands.
+TEST(VerifyLoop, LandsWhereTheFemIsFlatOverNeighbouringDesigns) {
+  const DesignProblem p = problem(0.27, Secondary::Contact);
+  VerifyOptions o;
+  o.tol = 0.002;
+  o.max_evaluations = 6;
+  SyntheticFem fem{p, [](double m) {
+    return m < 0.2 ? 0.262 + 0.6 * (m - 0.18) : m < 0.215 ? 0.2752 : 0.2752 + (m - 0.215);
+  }};
+  const VerifyResult v = verifyDesign(p, fem.evaluator(true), o);
+  EXPECT_TRUE(v.converged) << v.message;
+}
+
+// A design that landed without an error bar (its error run failed) gets one from a
+// run of its own.
+TEST(VerifyLoop, ALandedDesignWithoutAnErrorBarGetsOne) {
+  const DesignProblem p = problem(0.22, Secondary::Contact);
+  VerifyOptions o;
+  SyntheticFem fem{p, [](double m) { return 0.05 + 0.95 * m; }};
+  FemEvaluator e = fem.evaluator(false);
+  int extra = 0;
+  e.errorBar = [&](FemPoint& f) {
+    ++extra;
+    f.mu_error = 2e-3;
+  };
+  const VerifyResult v = verifyDesign(p, e, o);
+  ASSERT_TRUE(v.converged) << v.message;
+  EXPECT_EQ(extra, 1);
+  EXPECT_EQ(v.fem.mu_error, 2e-3);
 }
 
 TEST(VerifyLoop, StopsWithTheBestDesignWhenTheFemCannotReachTheTarget) {
   const DesignProblem p = problem(0.22, Secondary::Contact);
   VerifyOptions o;
   o.max_evaluations = 4;
-  auto fem = [&](const GrooveDesign& g) {  // never below 0.3
-    FemPoint f;
-    f.design = g;
-    f.mu_fem = 0.3 + 0.01 * reducedMuM(p, g);
-    return f;
-  };
-  const VerifyResult v = verifyDesign(p, fem, o);
+  SyntheticFem fem{p, [](double m) { return 0.3 + 0.01 * m; }};  // never below 0.3
+  const VerifyResult v = verifyDesign(p, fem.evaluator(true), o);
   EXPECT_FALSE(v.converged);
   EXPECT_FALSE(v.message.empty());
   EXPECT_LE(v.history.size(), 4u);
+  EXPECT_EQ(fem.error_runs, 0);
   for (const auto& h : v.history) EXPECT_GE(h.mu_fem, v.fem.mu_fem - 1e-15);
 }

@@ -4,7 +4,6 @@
 // something changed (so a million quiet explicit steps do not fill the disk);
 // the run stops on the first of: the requested bulk slips, periodic stick-slip,
 // u-max, max-steps, divergence (with a diagnosis), or a stop request.
-#include <csignal>
 #include <functional>
 #include <string>
 #include <vector>
@@ -30,13 +29,13 @@ struct SimulationOptions {
   StickSlipOptions analysis{};     ///< v_rapid 0 means 5 V
   // Checkpoints: the whole state, at the integrator's boundaries (every
   // boundarySteps() steps, counted from the start) once checkpoint_every_s of wall
-  // time passed since the last, and at the first boundary after *stop_request
-  // became non-zero (a signal handler sets it; the run then stops). A resumed run
+  // time passed since the last, and at the first boundary after stop_requested()
+  // returned true (a signal, a cancelled speculative run; the run then stops). A resumed run
   // is bit for bit the run that went on: the boundaries do not depend on files.
   std::string checkpoint_path;          ///< empty: none
   double checkpoint_every_s = 60;       ///< 0: only on a stop request
   AttributeMap checkpoint_parameters;   ///< stored in each checkpoint
-  const volatile std::sig_atomic_t* stop_request = nullptr;
+  std::function<bool()> stop_requested;  ///< empty: never
   const StateArchive* resume = nullptr; ///< continue from this checkpoint
   /// Also write a checkpoint when the run finishes: a command with more to do after
   /// it (--error-estimate's second mesh) resumes from there without redoing it; a

@@ -1,0 +1,50 @@
+#pragma once
+// groove simulate: the flags of a 3D FEM run and their validation; the run itself
+// is the library's simulate() (solver/run.hpp). The run cache builds its cases
+// through this command, so a case validates exactly as the command line does.
+#include <memory>
+#include <string>
+
+#include "command.hpp"
+#include "common.hpp"
+#include "groove/solver/checkpoint.hpp"
+#include "groove/solver/run.hpp"
+
+namespace groove::app {
+
+class SimulateCommand : public Command {
+ public:
+  void setup(CLI::App& cmd) override;
+  int run() override;
+  void setQuiet(bool q) override { quiet_ = q; }
+  AttributeMap resolve() override;
+  /// The library run of the resolved inputs (call resolve() first).
+  RunSpec spec() const;
+  /// A resume continues the same run: every input that changes what is computed
+  /// (the code version included) must be the checkpoint's.
+  static void checkResume(const AttributeMap& now, const AttributeMap& then, const std::string& path);
+
+ private:
+  void validateAll();
+  void report(const RunResult& r) const;
+
+  std::unique_ptr<ParamRegistry> reg_;
+  Material material_;
+  Friction friction_;
+  Loading loading_;
+  DesignInput design_;
+  MeshOptions mesh_{0.0};
+  ExplicitOptions explicit_;
+  ImplicitOptions implicit_;
+  SimulationOptions sim_;
+  bool full_ = false, quiet_ = false, resolved_ = false, error_estimate_ = false;
+  double error_ratio_ = 1.5, error_order_ = 1.0;
+  MeshOptions second_;
+  bool double_solves_ = false;
+  std::string integrator_ = "implicit", out_, snapshots_, checkpoint_, resume_, ckpt_path_;
+  std::unique_ptr<StateArchive> resume_state_;
+  int max_steps_ = 0, threads_ = 0;
+  bool json_ = false, no_periodic_stop_ = false, check_ = false;
+};
+
+}  // namespace groove::app

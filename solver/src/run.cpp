@@ -1,0 +1,248 @@
+#include "groove/solver/run.hpp"
+
+#include <omp.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "groove/geometry/parameter.hpp"
+#include "groove/solver/checkpoint.hpp"
+#include "groove/solver/relaxation.hpp"
+#include "groove/solver/run_scheduler.hpp"
+
+namespace groove {
+
+namespace {
+
+constexpr const char* kBeforePush = "interrupted before the push started";
+
+std::string secondCheckpoint(const RunSpec& spec) {
+  return spec.checkpoint.empty() ? "" : spec.checkpoint + ".second";
+}
+
+std::string format(const char* fmt, auto... args) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, fmt, args...);
+  return buf;
+}
+
+// One mesh's run: everything from the mesh to the end of the push. `run_file`
+// gathers the samples (first mesh only); `stop` is polled between steps.
+class MeshRun {
+ public:
+  MeshRun(const RunSpec& spec, int which, RunObserver* observer, std::function<bool()> stop)
+      : spec_(spec), which_(which), observer_(observer), stop_(std::move(stop)) {}
+
+  MeshRunResult run(const MeshOptions& mesh_options, SimulationOptions opt, RunFile* run_file) {
+    MeshRunResult r;
+    r.dx = mesh_options.dx;
+    r.threads = omp_get_max_threads();
+    if (stop_ && stop_()) {  // stopped before this mesh's turn came
+      r.sim.interrupted = true;
+      r.sim.stop_reason = kBeforePush;
+      return r;
+    }
+    const BlockModel block(generateMesh(spec_.design, mesh_options), spec_.design, spec_.material,
+                           spec_.friction, spec_.loading);
+    r.nodes = block.mesh().numNodes();
+    r.tetrahedra = block.mesh().numTets();
+    r.contact_nodes = long(block.contact().nodes.size());
+    say(format("mesh: %ld nodes, %ld tetrahedra%s", r.nodes, r.tetrahedra,
+               mesh_options.half ? " (half model)" : ""));
+    r.relaxed = relax(block);
+    r.relaxation_FT_FN = r.relaxed.plate_force / block.normalForce();
+    say(format("relaxation: %d iterations, %d of %ld contact nodes slip, %d open; F_T/F_N at U = 0: %.4f",
+               r.relaxed.iterations, r.relaxed.slipping, r.contact_nodes, r.relaxed.open,
+               r.relaxation_FT_FN));
+    if (stop_ && stop_()) {
+      r.sim.interrupted = true;
+      r.sim.stop_reason = kBeforePush;
+      return r;
+    }
+    if (r.relaxed.unsettled)
+      warn(format("the relaxation's stick/slip sets cycled; %d contact nodes were still flipping (the "
+                  "push starts from the last equilibrium)", r.relaxed.unsettled));
+    std::unique_ptr<Integrator> in = integrator(block, r);
+    if (run_file) run_file->setMesh(block.mesh().nodes, block.mesh().tets.cast<long long>(), "Tetrahedron");
+
+    StickSlipAnalysis analysis(opt.analysis);
+    opt.stop_requested = stop_;
+    try {
+      r.sim = runStickSlip(block, *in, opt, analysis, run_file,
+                           [&](const Sample& s, const StickSlipAnalysis& a, long steps) {
+                             if (observer_ && steps % 64 == 0) observer_->progress(which_, s, a, steps);
+                           });
+    } catch (const CheckpointError& e) {
+      throw ParameterError("resume", std::string("parameter 'resume': ") + e.what());
+    }
+    if (!r.sim.energy_warning.empty()) warn(r.sim.energy_warning);
+    r.mu_M = analysis.muM();
+    r.S_c = analysis.Sc();
+    r.cycles = analysis.cycles();
+    r.periodic = analysis.periodic();
+    r.events = analysis.events();
+    r.energies = in->energies();
+    if (spec_.integrator == IntegratorKind::Implicit) {
+      r.implicit_stats = static_cast<const ImplicitIntegrator&>(*in).stats();
+      warnThrashingCache(r.implicit_stats);
+    }
+    return r;
+  }
+
+ private:
+  std::unique_ptr<Integrator> integrator(const BlockModel& block, MeshRunResult& r) const {
+    if (spec_.integrator == IntegratorKind::Explicit) {
+      auto ex = std::make_unique<ExplicitIntegrator>(block, r.relaxed, spec_.explicit_options);
+      r.stable = ex->stable();
+      r.dt = ex->dt();
+      say(format("explicit dt = %.4g (stable: bulk %.4g [omega_max %.4g, damping %.4g], friction %.4g; "
+                 "safety %.2f)", ex->dt(), r.stable.bulk, r.stable.omega_max, r.stable.damping,
+                 r.stable.friction, spec_.explicit_options.safety));
+      return ex;
+    }
+    say(format("implicit TR-BDF2, tol %.2g, first dt %.3g", spec_.implicit_options.tol,
+               spec_.implicit_options.dt_initial));
+    return std::make_unique<ImplicitIntegrator>(block, r.relaxed, spec_.implicit_options);
+  }
+
+  // A cache smaller than the step-size rungs a run visits refactorizes all the time
+  // (measured: graded H/32 with --cache 16, 2,036 factorizations in 4,800 steps,
+  // 90% of the run); a run normally needs a few dozen.
+  void warnThrashingCache(const ImplicitStats& is) const {
+    const int cache = spec_.implicit_options.cache;
+    if (is.factorizations > 4L * cache && is.factorizations * 20L > is.accepted)
+      warn(format("%ld factorizations in %ld steps: the factor cache (--cache %d) is smaller than the "
+                  "step sizes this run visits; a larger one would be faster (each cached factor holds "
+                  "the sparse factor and the dense face blocks)", long(is.factorizations),
+                  long(is.accepted), cache));
+  }
+
+  void say(const std::string& s) const {
+    if (observer_) observer_->message(which_, s);
+  }
+  void warn(const std::string& s) const {
+    if (observer_) observer_->warning(which_, s);
+  }
+
+  const RunSpec& spec_;
+  int which_;
+  RunObserver* observer_;
+  std::function<bool()> stop_;
+};
+
+// The error estimate (Richardson with order p) of the first mesh's value: |mu_h -
+// mu_h'| / (r^p - 1) when the second mesh is the coarser, r^p / (r^p - 1) times it
+// when it is the finer.
+double richardsonError(double dx, double dx_second, double order, std::optional<double> a,
+                       std::optional<double> b) {
+  if (!a || !b) return NAN;
+  const double r = std::max(dx, dx_second) / std::min(dx, dx_second);
+  const double rp = std::pow(r, order);
+  const double f = dx_second > dx ? 1.0 / (rp - 1.0) : rp / (rp - 1.0);
+  return f * std::abs(*a - *b);
+}
+
+void writeRunFile(const RunSpec& spec, const RunResult& res, RunFile& file) {
+  const MeshRunResult& m = res.first;
+  const Energies& e = m.energies;
+  file.parameters = spec.parameters;
+  file.parameters["model"] = std::string("fem-3d");
+  file.parameters["dt_used"] = m.dt;
+  file.events = m.events;
+  file.summary = {{"mu_M", m.mu_M.value_or(NAN)},
+                  {"S_c", m.S_c.value_or(NAN)},
+                  {"cycles", (long long)m.cycles},
+                  {"periodic", (long long)m.periodic},
+                  {"steps", (long long)m.sim.steps},
+                  {"wall_s", m.sim.wall_s},
+                  {"stop_reason", m.sim.stop_reason},
+                  {"energy_residual", e.relativeResidual()},
+                  {"energy_warning", m.sim.energy_warning},
+                  {"energy_kinetic", e.kinetic},
+                  {"energy_elastic", e.elastic},
+                  {"energy_viscous", e.viscous},
+                  {"energy_friction", e.friction},
+                  {"work_plate", e.plate_work},
+                  {"work_pressure", e.pressure_work},
+                  {"work_contact", e.contact_work},
+                  {"dt", m.dt},
+                  {"relaxation_FT_FN", m.relaxation_FT_FN}};
+  if (spec.error.enabled) {
+    file.summary["mu_M_error"] = res.mu_M_error;
+    file.summary["S_c_error"] = res.S_c_error;
+    file.summary["dx_second"] = spec.error.mesh.dx;
+    file.summary["mu_M_second"] = res.second ? res.second->mu_M.value_or(NAN) : NAN;
+  }
+  file.write(spec.out);
+}
+
+}  // namespace
+
+RunResult simulate(const RunSpec& spec, RunObserver* observer) {
+  const bool estimate = spec.error.enabled;
+  const RunScheduler scheduler(spec.threads);
+  // A diverged first mesh has no error to estimate: its partner stops too.
+  std::atomic<bool> abandon{false};
+  auto stopFor = [&](int which) -> std::function<bool()> {
+    return [observer, &abandon, which] {
+      return (observer && observer->stopRequested()) || (which == 1 && abandon.load());
+    };
+  };
+  if (estimate && !spec.resume && !spec.checkpoint.empty()) {  // a fresh run: no old second half
+    std::error_code ec;
+    std::filesystem::remove(secondCheckpoint(spec), ec);
+  }
+  std::unique_ptr<StateArchive> second_state;
+  if (estimate && spec.resume && !spec.checkpoint.empty() && std::filesystem::exists(secondCheckpoint(spec)))
+    second_state = std::make_unique<StateArchive>(StateArchive::read(secondCheckpoint(spec), "resume"));
+  if (second_state && spec.check_resume) spec.check_resume(*second_state, secondCheckpoint(spec));
+
+  RunResult res;
+  RunFile file;
+  if (estimate) res.second.emplace();
+  scheduler.run(estimate ? 2 : 1, [&](int which) {
+    SimulationOptions opt = spec.sim;
+    opt.checkpoint_parameters = spec.parameters;
+    // With an estimate each mesh keeps its finished run in its checkpoint until
+    // both are done, so an estimate stopped halfway resumes without redoing either.
+    opt.checkpoint_at_end = estimate;
+    if (observer) observer->start(which, spec);
+    MeshRun run(spec, which, observer, stopFor(which));
+    if (which == 0) {
+      opt.checkpoint_path = spec.checkpoint;
+      opt.resume = spec.resume;
+      res.first = run.run(spec.mesh, opt, spec.out.empty() ? nullptr : &file);
+      if (res.first.sim.diverged) abandon = true;
+    } else {
+      opt.checkpoint_path = secondCheckpoint(spec);
+      opt.resume = second_state.get();
+      *res.second = run.run(spec.error.mesh, opt, nullptr);
+    }
+  }, estimate ? 2 : 1);
+
+  const auto stoppedEarly = [](const MeshRunResult& m) {
+    return m.sim.interrupted && m.sim.stop_reason == kBeforePush;
+  };
+  res.diverged = res.first.sim.diverged;
+  res.interrupted = res.first.sim.interrupted || (res.second && res.second->sim.interrupted && !res.diverged);
+  res.stopped_before_push = stoppedEarly(res.first) && (!res.second || stoppedEarly(*res.second));
+  if (res.interrupted) return res;  // the checkpoints hold the state; nothing is written
+  if (res.second && !res.diverged) {
+    res.mu_M_error = richardsonError(spec.mesh.dx, spec.error.mesh.dx, spec.error.order, res.first.mu_M,
+                                     res.second->mu_M);
+    res.S_c_error = richardsonError(spec.mesh.dx, spec.error.mesh.dx, spec.error.order, res.first.S_c,
+                                    res.second->S_c);
+  }
+  if (!spec.out.empty()) writeRunFile(spec, res, file);
+  if (!spec.checkpoint.empty()) {  // the run file holds everything now
+    std::error_code ec;
+    std::filesystem::remove(spec.checkpoint, ec);
+    if (estimate) std::filesystem::remove(secondCheckpoint(spec), ec);
+  }
+  return res;
+}
+
+}  // namespace groove
