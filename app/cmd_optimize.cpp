@@ -106,7 +106,7 @@ class OptimizeCommand : public Command {
     vo_.validate();
     require("dx", dx_, Range{0.0, p_.block.H / 2, true, false});
     require("error-dx", error_dx_, Range{0.0, p_.block.H / 2, false, false});
-    require("grading", grading_, Range{1.0, 1.5, true, true});
+    require("grading", grading_, closedInterval(1.0, 1.5));  // 1: uniform, as simulate takes it
     if (!reg_->given("dx-max")) dx_max_ = std::max(p_.block.H / 4, std::max(dx_, error_dx_));
     require("dx-max", dx_max_ == 0 || dx_max_ >= std::max(dx_, error_dx_),
             "must be 0 (no cap) or at least dx and error-dx");

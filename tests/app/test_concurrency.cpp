@@ -121,6 +121,7 @@ TEST_F(Cli, SigintInAConcurrentSweepResumesToTheUninterruptedResult) {
 // leaves runs that the same command finishes into the same design.
 const std::string kVerify = "optimize --verify --target-mu 0.27 --dx 0.16666666666666666 --grading 1 "
                             "--error-dx 0.125 --cycles 4 --json";
+const std::string kVerifyLog = kVerify.substr(0, kVerify.size() - 7);  // progress lines on stderr
 
 TEST_F(Cli, OptimizeVerifyFindsTheSameDesignOnAnyThreadCount) {
   const Result one = run(kVerify + " --threads 1 --cache-dir c1 --out d1.json");
@@ -137,7 +138,7 @@ TEST_F(Cli, OptimizeVerifyFindsTheSameDesignOnAnyThreadCount) {
 TEST_F(Cli, SigintInOptimizeVerifyResumesToTheUninterruptedDesign) {
   const Result ref = run(kVerify + " --threads 2 --cache-dir ref --out ref.json");
   ASSERT_EQ(ref.status, 0) << ref.err;
-  const pid_t pid = spawn(dir_, kVerify + " --threads 2 --cache-dir run --out run.json");
+  const pid_t pid = spawn(dir_, kVerifyLog + " --threads 2 --cache-dir run --out run.json");
   ASSERT_GT(pid, 0);
   waitFor(dir_, {"evaluation 2:"}, 400);  // round 1's two runs are under way
   kill(pid, SIGINT);

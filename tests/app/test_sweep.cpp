@@ -136,6 +136,44 @@ TEST_F(Cli, MpiSweepEqualsTheSerialSweep) {
   }
 }
 
+TEST_F(Cli, MpiSweepStopsCleanlyOnSigintAndResumes) {
+  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "no mpirun";
+  // Two cases of several seconds (uniform H/6, 6 bulk slips), checkpoints every 0.1 s.
+  write("sw.toml", "[sweep]\nmode = \"grid\"\nout = \"sw\"\n[base]\nnx = 1\ndepth = 0.5\n"
+                   "dx = 0.16666666666666666\ncycles = 6\ncheckpoint-every = 0.1\n[grid]\nphi = [0.5, 0.4]\n");
+  const std::string mpi = "OMP_NUM_THREADS=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+                          "OMPI_MCA_btl=self,tcp OMPI_MCA_btl_tcp_if_include=lo OMPI_MCA_oob_tcp_if_include=lo "
+                          "exec mpirun --oversubscribe -x OMP_NUM_THREADS -n 3 '" GROOVE_BINARY
+                          "' sweep --config sw.toml";
+  const std::string cmd = "cd '" + dir_.string() + "' && " + mpi + " > mpi.log 2>&1";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), (char*)nullptr);
+    _exit(127);
+  }
+  auto checkpoints = [&] {
+    int n = 0;
+    if (fs::exists(dir_ / "sw" / "runs"))
+      for (auto& e : fs::directory_iterator(dir_ / "sw" / "runs")) n += e.path().extension() == ".ckpt";
+    return n;
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  while (checkpoints() < 2 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  const std::string log = slurp((dir_ / "mpi.log").string());
+  ASSERT_EQ(count(log, "interrupted (checkpoint"), 2) << "both workers stop with a checkpoint: " << log;
+  EXPECT_EQ(checkpoints(), 2);
+  EXPECT_FALSE(fs::exists(dir_ / "sw" / "index.csv"));
+  const Result resumed = run("sweep --config sw.toml --threads 1");
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_EQ(count(resumed.err, ": done"), 2) << resumed.err;
+  EXPECT_EQ(checkpoints(), 0);
+}
+
 TEST_F(Cli, SweepRefusesBadCasesBeforeRunningAny) {
   write("bad.toml", "[sweep]\nout = \"sw\"\n[grid]\nphi = [0.0, 0.5]\nbogus = [1]\n");
   Result r = run("sweep --config bad.toml");
