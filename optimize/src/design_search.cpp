@@ -173,7 +173,11 @@ DesignResult optimizeDesign(const DesignProblem& p) {
       if (!g) continue;
       const double obj = secondaryObjective(p, *g), mu = reducedMuM(p, *g);
       if (std::abs(mu - p.target) > p.tol) continue;
-      if (obj < best.objective) {
+      // A design with more pillars wins only by more than round-off: where the reduced
+      // model cannot tell pillar counts apart (kappa fixes mu_M, the contact objective
+      // phi), the fewest pillars, not the last digit, decide (the FEM can tell them
+      // apart, and the closed loop needs one design family, not a flip between n_x).
+      if (!std::isfinite(best.objective) || obj < best.objective - 1e-9 * std::max(1.0, std::abs(best.objective))) {
         best.design = *g;
         best.objective = obj;
         best.mu_M = mu;

@@ -10,7 +10,8 @@
 //   robust    the smallest worst-case change of mu_M under the manufacturing
 //             tolerances dl_g, dd (first-order, |dmu/dl_g| dl_g + |dmu/dd| dd);
 //   pillars   the fewest pillars, then the most contact area.
-// n_x is enumerated over its range and the continuous problem solved inside
+// n_x is enumerated over its range (a tie within round-off goes to the fewest
+// pillars) and the continuous problem solved inside
 // (NLopt COBYLA with the target as an equality constraint, then polished by
 // bisection on one variable so that the target holds to 1e-12).
 #include <functional>
