@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "dense_kernels.hpp"
 #include "dense_lapack.hpp"
 
 namespace groove::detail {
@@ -133,26 +134,15 @@ bool SchurFactor::compute(const Eigen::SparseMatrix<double>& A, int nb, const Sc
 
 namespace {
 extern "C" {
-void dtrsv_(const char* uplo, const char* trans, const char* diag, const int* n, const double* a,
-            const int* lda, double* x, const int* incx, std::size_t, std::size_t, std::size_t);
 void dgemv_(const char* trans, const int* m, const int* n, const double* alpha, const double* a,
             const int* lda, const double* x, const int* incx, const double* beta, double* y,
             const int* incy, std::size_t);
-void strsv_(const char* uplo, const char* trans, const char* diag, const int* n, const float* a,
-            const int* lda, float* x, const int* incx, std::size_t, std::size_t, std::size_t);
 void sgemv_(const char* trans, const int* m, const int* n, const float* alpha, const float* a,
             const int* lda, const float* x, const int* incx, const float* beta, float* y,
             const int* incy, std::size_t);
 }
-// The BLAS of one precision.
-void trsv(const char* trans, int n, const double* a, int lda, double* x) {
-  const int one = 1;
-  dtrsv_("L", trans, "N", &n, a, &lda, x, &one, 1, 1, 1);
-}
-void trsv(const char* trans, int n, const float* a, int lda, float* x) {
-  const int one = 1;
-  strsv_("L", trans, "N", &n, a, &lda, x, &one, 1, 1, 1);
-}
+// OpenBLAS's gemv takes its work buffer from the stack up to a few hundred entries
+// (no lock), so it stays; its trsv always locks (dense_kernels.hpp).
 void gemv(const char* trans, int m, int n, double alpha, const double* a, int lda, const double* x,
           double beta, double* y) {
   const int one = 1;
@@ -199,7 +189,7 @@ void forward(const Supernodes<T>& sn, int nb, T* x) {
   std::vector<T> t;
   for (std::size_t k = 0; k < sn.n && sn.leading(k, nb); ++k) {
     const LeadingPanel<T> P = sn.panel(k, nb);
-    trsv("N", P.nc, P.Ld, P.nsrow, x + P.k1);
+    kernels::lowerSolve(P.nc, P.Ld, P.nsrow, x + P.k1);
     if (P.m == 0) continue;
     t.resize(P.m);
     gemv("N", P.m, P.nc, T(1), P.Ld + P.nc, P.nsrow, x + P.k1, T(0), t.data());
@@ -219,7 +209,7 @@ void back(const Supernodes<T>& sn, int nb, T* x) {
       for (int i = 0; i < P.m; ++i) t[i] = x[P.rows[i]];
       gemv("T", P.m, P.nc, T(-1), P.Ld + P.nc, P.nsrow, t.data(), T(1), x + P.k1);
     }
-    trsv("T", P.nc, P.Ld, P.nsrow, x + P.k1);
+    kernels::lowerTransposedSolve(P.nc, P.Ld, P.nsrow, x + P.k1);
   }
 }
 }  // namespace

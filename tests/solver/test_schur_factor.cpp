@@ -8,7 +8,8 @@
 #include <Eigen/SparseCore>
 
 #include "groove/solver/schur_factor.hpp"
-#include "../../solver/src/dense_lapack.hpp"  // private to the solver: the chord LU
+#include "../../solver/src/dense_kernels.hpp"  // private to the solver: the sweeps' solves
+#include "../../solver/src/dense_lapack.hpp"  // the chord LU
 #include "../../solver/src/sparse_util.hpp"   // and its sparse products
 
 using groove::detail::SchurFactor;
@@ -176,6 +177,34 @@ TEST(DenseLU, BlockedLUIsAccurateAndTheSameOnAnyThreadCount) {
 
 // The integrator's fused products with K and C (one pass over their shared pattern)
 // against Eigen's own products, and the pattern check that guards them.
+// The sweeps' own triangular solves against Eigen's, in both precisions, on a
+// lower triangle stored inside a taller panel (leading dimension > n), as in a
+// supernode: the result to the precision's rounding of a well-conditioned solve.
+template <class T>
+void expectTriangularSolvesMatchEigen(double tol) {
+  using Mat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
+  using Vec = Eigen::Matrix<T, Eigen::Dynamic, 1>;
+  for (int n : {1, 3, 17, 64, 131}) {
+    const int lda = n + 7;
+    Mat panel = Mat::Random(lda, n);
+    for (int j = 0; j < n; ++j) panel(j, j) = T(4) + std::abs(panel(j, j));  // well conditioned
+    const Mat L = panel.topRows(n).template triangularView<Eigen::Lower>();
+    const Vec b = Vec::Random(n);
+    Vec x = b, y = b;
+    groove::detail::kernels::lowerSolve(n, panel.data(), lda, x.data());
+    groove::detail::kernels::lowerTransposedSolve(n, panel.data(), lda, y.data());
+    const Vec xe = L.template triangularView<Eigen::Lower>().solve(b);
+    const Vec ye = L.transpose().template triangularView<Eigen::Upper>().solve(b);
+    EXPECT_LE((x - xe).norm(), tol * xe.norm()) << "n " << n;
+    EXPECT_LE((y - ye).norm(), tol * ye.norm()) << "n " << n;
+  }
+}
+
+TEST(DenseKernels, TriangularSolvesMatchEigen) {
+  expectTriangularSolvesMatchEigen<double>(1e-13);
+  expectTriangularSolvesMatchEigen<float>(1e-5);
+}
+
 TEST(SparseUtil, FusedSymmetricProductsMatchEigen) {
   const Eigen::SparseMatrix<double> A = faceLastGrid();
   Eigen::SparseMatrix<double> B = A;
