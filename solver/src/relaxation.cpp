@@ -1,10 +1,12 @@
 #include "groove/solver/relaxation.hpp"
 
+#include "cholmod_ordering.hpp"
 #include "dense_lapack.hpp"
 #include "sparse_util.hpp"
 
 #include <Eigen/CholmodSupport>
 #include <cmath>
+#include <mutex>
 #include <stdexcept>
 
 namespace groove {
@@ -27,7 +29,11 @@ class ConstrainedSolve {
     for (int d : springs)
       if (map_[d] >= 0) A.coeffRef(map_[d], map_[d]) += kt;
     detail::singleThreadedBlas();  // before CHOLMOD's first BLAS call: reproducible digits
-    chol_.compute(A);
+    {
+      const std::lock_guard<std::mutex> ordering(detail::orderingMutex());
+      chol_.analyzePattern(A);
+    }
+    chol_.factorize(A);
     if (chol_.info() != Eigen::Success)
       throw std::runtime_error("relaxation: the constrained stiffness is singular");
     return 1;

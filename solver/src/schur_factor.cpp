@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "cholmod_ordering.hpp"
 #include "dense_kernels.hpp"
 #include "dense_lapack.hpp"
 
@@ -58,6 +59,7 @@ SchurFactor::~SchurFactor() { delete impl_; }
 // dofs after it as given.
 void SchurFactor::analyze(Eigen::SparseMatrix<double>& lower, int nb) {
   Impl& m = *impl_;
+  const std::lock_guard<std::mutex> ordering(orderingMutex());
   {
     Eigen::SparseMatrix<double> Abb = lower.topLeftCorner(nb, nb);
     Abb.makeCompressed();

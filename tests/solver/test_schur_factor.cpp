@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 #include <cmath>
+#include <thread>
+#include <vector>
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
@@ -107,6 +109,32 @@ TEST(SchurFactor, SinglePrecisionSolvesAreAccurateForCorrections) {
   const Eigen::VectorXd x = x_g + solve(sf, r - A * x_g);
   EXPECT_LT((x - x_true).norm(), 1e-6 * dx.norm());
   EXPECT_LT((x - x_true).norm(), 1e-3 * e_single * x_true.norm());
+}
+
+// Factorizations in several threads at once give the factor of one at a time, bit for
+// bit: CHOLMOD's orderings call METIS, whose random-number generator is process-wide
+// state, so concurrent runs (side by side in one process) must not interleave them.
+TEST(SchurFactor, ConcurrentFactorizationsGiveTheSameDigits) {
+  const int n1 = 16, n2 = 12, n3 = 10, nt = n1 * n2, n = n1 * n2 * n3, nb = n - nt;
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> P(n);
+  for (int a = 0; a < n; ++a) P.indices()[a] = (a + nb) % n;
+  Eigen::SparseMatrix<double> A;
+  A = gridMatrix(n1, n2, n3).twistedBy(P);
+  const Eigen::VectorXd r = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0);
+  auto solve = [&] {
+    SchurFactor f;
+    EXPECT_TRUE(f.compute(A, nb));
+    Eigen::VectorXd y;
+    return Eigen::VectorXd(f.solveLeading(r.head(nb)));
+  };
+  const Eigen::VectorXd ref = solve();
+  for (int round = 0; round < 6; ++round) {
+    std::vector<Eigen::VectorXd> got(4);
+    std::vector<std::thread> team;
+    for (int t = 0; t < 4; ++t) team.emplace_back([&, t] { got[t] = solve(); });
+    for (auto& t : team) t.join();
+    for (const auto& g : got) ASSERT_TRUE(g == ref) << "round " << round << ": max diff " << (g - ref).cwiseAbs().maxCoeff();
+  }
 }
 
 TEST(SchurFactor, RefusesAnIndefiniteMatrix) {
