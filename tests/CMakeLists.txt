@@ -46,3 +46,12 @@ if(TARGET groove)
                    bash -c "rm -rf \"$OUT\" && ${PROJECT_SOURCE_DIR}/studies/paper/traces.sh && for f in fig2_friction_trace.png fig4_slip_maps.png fig4_precursor.gif fig5_precursor_area.png fig8_stress_maps.png fig15_acceleration.png traces_summary.json; do test -s \"$OUT/$f\" || { echo missing $f; exit 1; }; done")
   set_tests_properties(study_traces_quick PROPERTIES TIMEOUT 600)
 endif()
+
+# docs/cli.md and docs/config.md are generated from --help (scripts/cli-docs.py): a
+# flag added, removed or changed without regenerating them fails here.
+find_package(Python3 COMPONENTS Interpreter)
+if(TARGET groove AND Python3_Interpreter_FOUND)
+  add_test(NAME docs_cli_current
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/cli-docs.py --check
+                   --groove $<TARGET_FILE:groove>)
+endif()
