@@ -359,7 +359,7 @@ class OptimizeCommand : public Command {
   std::unique_ptr<ParamRegistry> reg_;
   DesignProblem p_ = [] {
     DesignProblem p;
-    p.target = 0.27;  // reachable by the FEM at the verification mesh (README)
+    p.target = 0.27;  // reachable by the FEM at the verification mesh (the main job)
     return p;
   }();
   VerifyOptions vo_;

@@ -48,8 +48,8 @@ const char* version();
 /// The shortest text that reads back as the same double (CLI arguments, CSV).
 std::string shortest(double x);
 
-/// The default mesh (chosen from the flat-block benchmark, README "Speed and
-/// accuracy": the cheapest mesh whose mu_M is within 2% of the finest): dx = H/12,
+/// The default mesh (chosen from the flat-block meshes of docs/accuracy.md: the
+/// cheapest periodic mesh within 0.2% of graded H/16): dx = H/12,
 /// or finer where a pillar would be less than two cells wide, graded by 1.2 up to
 /// H/4 (x cells dx; z cells dx at the contact face and the plate edge; y cells dx
 /// at the pushed end y = 0). Sets dx, and grading and dx_max unless given.

@@ -1,5 +1,5 @@
 // Benchmark: the 1D reduced dynamics to five bulk slips with 200 elements
-// (issue target: under 2 s). Prints the median wall time of five runs and the
+// (meant to stay under 2 s). Prints the median wall time of five runs and the
 // step counts, for the flat block and kappa = 0.5 at P_ext = 0.003.
 //   ./build/bench/reduced_1d_benchmark
 #include <algorithm>

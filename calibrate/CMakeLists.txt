@@ -1,5 +1,5 @@
-# calibrate: the reduced model (closed form and 1D dynamics) and, with the
-# calibration issue, the Ceres fit of alpha.
+# calibrate: the reduced model (closed form and 1D dynamics) and the Ceres fit of
+# alpha.
 file(GLOB CALIBRATE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(groove_calibrate ${CALIBRATE_SOURCES})
 add_library(groove::calibrate ALIAS groove_calibrate)

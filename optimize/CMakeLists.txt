@@ -1,5 +1,5 @@
-# optimize: inverting the reduced model for a target mu_M and, with the design
-# issue, the NLopt search over groove width, depth and pillar count.
+# optimize: inverting the reduced model for a target mu_M, the NLopt search over
+# groove width, depth and pillar count, and the closed loop with the FEM.
 file(GLOB OPTIMIZE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(groove_optimize ${OPTIMIZE_SOURCES})
 add_library(groove::optimize ALIAS groove_optimize)

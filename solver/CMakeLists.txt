@@ -1,5 +1,5 @@
-# solver: physics parameters, friction law, stick-slip analysis, run files (and,
-# with the FEM issue, elements, assembly, contact and integrators).
+# solver: physics parameters, friction law, the FEM (elements, assembly, contact,
+# integrators), stick-slip analysis, run files, the library run call and scheduler.
 file(GLOB SOLVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(groove_solver ${SOLVER_SOURCES})
 add_library(groove::solver ALIAS groove_solver)

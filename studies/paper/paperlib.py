@@ -105,9 +105,9 @@ def reanalyse(run, full_tol=1e-9, rearm=0.5, drop=0.02):
     none), BRP peaks with hysteresis `drop` on both sides, S_onset at the last slow
     sample. For run files written before those rules. The trace keeps a sample when
     S~ moved by 0.005 or F_T/F_N by 1e-3 (or U moved), so the values agree with the
-    solver's to about that (measured, session 6: S_c exactly on 51 of the 52 runs of
-    session 5's studies and by 0.003 on the other; by 0.001-0.006 on four graded-H/24
-    runs, whose finer S~ steps the 0.005 sampling blurs; mu_M within 0.05% on all)."""
+    solver's to about that (measured: S_c exactly on 51 of the 52 runs of the paper
+    studies and by 0.003 on the other; by 0.001-0.006 on four graded-H/24 runs, whose
+    finer S~ steps the 0.005 sampling blurs; mu_M within 0.05% on all)."""
     S, v, F = run.ts["S_tilde"], run.ts["v_max"], run.ts["FT_FN"]
     v_rapid = 5 * run.num("V")
     mus, scs = [], []

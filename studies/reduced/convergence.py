@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Spatial and time-step convergence of the 1D reduced dynamics (issue: foundation).
+"""Spatial and time-step convergence of the 1D reduced dynamics.
 
 Runs `groove theory --simulate` from q_0 for 3 bulk slips and tabulates the first
 cycle's peak F_T/F_N and S_onset (the S~ at which the slow precursor goes unstable,

@@ -73,7 +73,7 @@ INSTANTIATE_TEST_SUITE_P(ReducedDynamics, Precursor,
 // kappa = 0.5 the bounded rapid precursors carry the slip front past S_c*
 // before the bulk slip (S_c, the largest BRP extent, is ~0.78 against
 // S_c* = 0.44) and the peak lands ~6.5% above the closed form, converged in N
-// and tol (see the issue note); there we check that it lies between the closed
+// and tol (studies/reduced/README.md); there we check that it lies between the closed
 // form and mu_K + (mu_S - mu_K) S_c of the measured precursor.
 TEST(ReducedDynamics, FirstBulkSlipMatchesClosedForm) {
   for (double phi : {0.0, 0.5}) {

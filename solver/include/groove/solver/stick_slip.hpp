@@ -4,7 +4,7 @@
 // section 1). It knows nothing of the model that produced the samples: the 1D
 // reduced model and the 3D FEM feed it the same way.
 //
-// Definitions (documented in the README as well):
+// Definitions (documented in docs/numerics.md as well):
 // * A bulk slip starts when S~ reaches 1 (within `full_slip_tol`) and ends when
 //   S~ falls back below `rearm_level` (the surface has re-stuck).
 // * A cycle is the window from the end of the previous bulk slip (or the start
