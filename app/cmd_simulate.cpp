@@ -226,6 +226,7 @@ void SimulateCommand::validateAll() {
   require("integrator", integrator_ == "explicit" || integrator_ == "implicit",
           "must be 'implicit' or 'explicit'");
   implicit_.single_solves = !double_solves_;
+  implicit_.t_ramp = explicit_.t_ramp;  // --t-ramp is the drive's, for either integrator
   implicit_.validate();
   require("max-steps", max_steps_ >= 0, "must be >= 0");
   require("cycles", sim_.cycles >= 0, "must be >= 0");

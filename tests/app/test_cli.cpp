@@ -76,6 +76,18 @@ TEST_F(Cli, DefaultMeshIsGradedH12OrTwoCellsPerPillar) {
   EXPECT_EQ(mesh("--phi 0 --dx 0.125"), (std::array<double, 3>{0.125, 1.0, 0.0}));
 }
 
+// --t-ramp sets the plate's start for the implicit integrator (the default) too.
+TEST_F(Cli, TheStartRampReachesTheImplicitIntegrator) {
+  ASSERT_EQ(run("simulate --phi 0 --dx 0.5 --max-steps 40 --out a.h5").status, 0);
+  ASSERT_EQ(run("simulate --phi 0 --dx 0.5 --max-steps 40 --t-ramp 0.001 --out b.h5").status, 0);
+  const auto a = groove::readDataset((dir_ / "a.h5").string(), "/timeseries/U");
+  const auto b = groove::readDataset((dir_ / "b.h5").string(), "/timeseries/U");
+  ASSERT_FALSE(a.empty());
+  ASSERT_FALSE(b.empty());
+  // The default ramp (eta_t / E1 = 3.75) has barely started where a 0.001 ramp is done.
+  EXPECT_GT(b.back(), 2.0 * a.back()) << a.back() << " vs " << b.back();
+}
+
 TEST_F(Cli, SimulateWritesTheRunFile) {
   const Result r = run("theory --simulate --cycles 2 --phi 0 --out run.h5 --json");
   ASSERT_EQ(r.status, 0) << r.err;
