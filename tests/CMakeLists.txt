@@ -55,3 +55,11 @@ if(TARGET groove AND Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/cli-docs.py --check
                    --groove $<TARGET_FILE:groove>)
 endif()
+
+# The run file's XDMF opened by a real reader (meshio, python3-meshio) and checked
+# against the HDF5 data it points at.
+if(TARGET groove AND EXISTS /usr/bin/python3)
+  add_test(NAME xdmf_read_by_meshio
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/app/xdmf_check.py
+                   $<TARGET_FILE:groove> ${CMAKE_CURRENT_BINARY_DIR}/xdmf_check)
+endif()

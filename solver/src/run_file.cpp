@@ -245,6 +245,7 @@ void RunFile::writeXdmf(const std::string& h5_name, const std::string& xdmf_path
   {
     std::ofstream x(tmp);
     if (!x) throw ParameterError("out", "parameter 'out': cannot write '" + xdmf_path + "'");
+    x.precision(17);  // snapshot times as stored in the run file, not to 6 digits
     const long long nn = nodes_.rows(), nc = cells_.rows(), npc = cells_.cols();
     auto grid = [&](std::ostream& o, const FieldSnapshot* snap, std::size_t k) {
       o << "    <Grid Name=\"" << (snap ? "step" + std::to_string(k) : std::string("mesh"))
