@@ -2,7 +2,10 @@
 // it in-process (the bad-input catalogue makes a thousand calls; a process
 // start costs 0.35 s of shared-library loading).
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <iostream>
+#include <string>
+#include <vector>
 #include <map>
 
 #include "command.hpp"
@@ -10,6 +13,58 @@
 #include "groove/geometry/parameter.hpp"
 
 namespace groove::app {
+
+namespace {
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1])});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// The nearest of `names` to `word`, if it is near enough to be a typo of it.
+std::string nearest(const std::string& word, const std::vector<std::string>& names) {
+  std::string best;
+  std::size_t d = std::max<std::size_t>(2, word.size() / 3) + 1;
+  for (const auto& n : names)
+    if (const std::size_t e = editDistance(word, n); e < d) {
+      d = e;
+      best = n;
+    }
+  return best;
+}
+
+// "did you mean ...?" for an unknown option of the command given, or an unknown command.
+void suggest(CLI::App& app, int argc, char** argv) {
+  CLI::App* sub = nullptr;
+  for (CLI::App* s : app.get_subcommands()) sub = s;
+  std::vector<std::string> names;
+  if (sub) {
+    for (const CLI::Option* o : sub->get_options())
+      for (const auto& n : o->get_lnames()) names.push_back("--" + n);
+  } else {
+    for (const CLI::App* s : app.get_subcommands({})) names.push_back(s->get_name());
+  }
+  for (int i = 1; i < argc; ++i) {
+    std::string word = argv[i];
+    if (sub && word.rfind("--", 0) != 0) continue;
+    if (!sub && (i > 1 || word.rfind("-", 0) == 0)) continue;
+    word = word.substr(0, word.find('='));
+    if (std::find(names.begin(), names.end(), word) != names.end()) continue;
+    if (const std::string n = nearest(word, names); !n.empty())
+      std::cerr << "groove: '" << word << "' is not " << (sub ? "an option of groove " + sub->get_name() : "a command")
+                << "; did you mean '" << n << "'?\n";
+  }
+}
+}  // namespace
 
 int runGroove(int argc, char** argv) {
   CLI::App app{"groove: design grooves on a friction surface for a target static friction "
@@ -46,6 +101,7 @@ int runGroove(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);
+    suggest(app, argc, argv);
     return kExitBadInput;
   }
   for (auto& [sub, cmd] : commands) {

@@ -76,6 +76,24 @@ TEST_F(Cli, DefaultMeshIsGradedH12OrTwoCellsPerPillar) {
   EXPECT_EQ(mesh("--phi 0 --dx 0.125"), (std::array<double, 3>{0.125, 1.0, 0.0}));
 }
 
+// A mistyped option or command is refused (exit 2) with the nearest real one.
+TEST_F(Cli, AnUnknownOptionSuggestsTheNearestOne) {
+  Result r = run("simulate --pxt 0.003 --out x.h5");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("did you mean '--pext'?"), std::string::npos) << r.err;
+  r = run("optimize --target-muu 0.25 --verfy");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("did you mean '--target-mu'?"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("did you mean '--verify'?"), std::string::npos) << r.err;
+  r = run("simulte --phi 0");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("did you mean 'simulate'?"), std::string::npos) << r.err;
+  r = run("simulate --zzzzzzzz 1");  // nothing near: no guess
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err.find("did you mean"), std::string::npos) << r.err;
+  EXPECT_EQ(files(), 0u);
+}
+
 // --t-ramp sets the plate's start for the implicit integrator (the default) too.
 TEST_F(Cli, TheStartRampReachesTheImplicitIntegrator) {
   ASSERT_EQ(run("simulate --phi 0 --dx 0.5 --max-steps 40 --out a.h5").status, 0);
