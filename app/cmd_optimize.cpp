@@ -21,6 +21,7 @@
 #include "groove/geometry/msh_io.hpp"
 #include "groove/geometry/parameter.hpp"
 #include "groove/optimize/verify.hpp"
+#include "groove/solver/run.hpp"
 #include "case_progress.hpp"
 #include "groove/solver/run_scheduler.hpp"
 #include "stop_signals.hpp"
@@ -270,10 +271,8 @@ class OptimizeCommand : public Command {
       return c;
     };
     auto setErrorBar = [&](FemPoint& f, const CaseResult& r) {
-      const double ratio = std::max(dx_, error_dx_) / std::min(dx_, error_dx_);
-      const double factor = error_dx_ > dx_ ? 1.0 / (ratio - 1.0) : ratio / (ratio - 1.0);
       f.mu_second = r.mu_M;
-      f.mu_error = factor * std::abs(f.mu_fem - r.mu_M);
+      f.mu_error = richardsonError(dx_, error_dx_, 1.0, f.mu_fem, r.mu_M);
       f.error_run_file = r.run_file;
     };
     // A round's tasks: the proposals, then their error-mesh runs. In a round of one

@@ -18,12 +18,6 @@
 namespace groove::app {
 namespace {
 
-// Inputs that say where a run goes, not what it computes: a resume may differ in them.
-bool whereNotWhat(const std::string& k) {
-  return k == "out" || k == "json" || k == "resume" || k == "checkpoint" || k == "checkpoint-every" ||
-         k == "check";
-}
-
 std::vector<double> parseList(const std::string& name, const std::string& text) {
   std::vector<double> v;
   std::stringstream ss(text);
@@ -195,6 +189,11 @@ AttributeMap SimulateCommand::resolve() {
 
 // A resume continues the same run: every input that changes what is computed
 // (the code version included) must be the checkpoint's.
+bool SimulateCommand::whereNotWhat(const std::string& k) {
+  return k == "out" || k == "json" || k == "resume" || k == "checkpoint" || k == "checkpoint-every" ||
+         k == "check";
+}
+
 void SimulateCommand::checkResume(const AttributeMap& now, const AttributeMap& then, const std::string& path) {
   auto text = [](const Attribute& a) {
     return std::visit([](const auto& x) {

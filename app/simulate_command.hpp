@@ -23,6 +23,9 @@ class SimulateCommand : public Command {
   /// A resume continues the same run: every input that changes what is computed
   /// (the code version included) must be the checkpoint's.
   static void checkResume(const AttributeMap& now, const AttributeMap& then, const std::string& path);
+  /// Inputs that say where a run goes, not what it computes (out, checkpoint, json, ...):
+  /// a resume may differ in them, and the run cache's key leaves them out.
+  static bool whereNotWhat(const std::string& key);
 
  private:
   void validateAll();

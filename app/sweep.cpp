@@ -31,9 +31,7 @@ std::string canonicalInputs(const AttributeMap& resolved) {
   std::ostringstream s;
   for (const auto& [k, v] : resolved) {
     // where it goes (or resumes from), not what it is
-    if (k == "out" || k == "json" || k == "checkpoint" || k == "checkpoint-every" || k == "resume" ||
-        k == "check")
-      continue;
+    if (SimulateCommand::whereNotWhat(k)) continue;
     s << k << '=';
     std::visit(
         [&](const auto& x) {

@@ -17,8 +17,6 @@ namespace groove {
 
 namespace {
 
-constexpr const char* kBeforePush = "interrupted before the push started";
-
 std::string secondCheckpoint(const RunSpec& spec) {
   return spec.checkpoint.empty() ? "" : spec.checkpoint + ".second";
 }
@@ -40,11 +38,7 @@ class MeshRun {
     MeshRunResult r;
     r.dx = mesh_options.dx;
     r.threads = omp_get_max_threads();
-    if (stop_ && stop_()) {  // stopped before this mesh's turn came
-      r.sim.interrupted = true;
-      r.sim.stop_reason = kBeforePush;
-      return r;
-    }
+    if (stoppedBeforePush(r)) return r;  // before this mesh's turn came
     const BlockModel block(generateMesh(spec_.design, mesh_options), spec_.design, spec_.material,
                            spec_.friction, spec_.loading);
     r.nodes = block.mesh().numNodes();
@@ -57,11 +51,7 @@ class MeshRun {
     say(format("relaxation: %d iterations, %d of %ld contact nodes slip, %d open; F_T/F_N at U = 0: %.4f",
                r.relaxed.iterations, r.relaxed.slipping, r.contact_nodes, r.relaxed.open,
                r.relaxation_FT_FN));
-    if (stop_ && stop_()) {
-      r.sim.interrupted = true;
-      r.sim.stop_reason = kBeforePush;
-      return r;
-    }
+    if (stoppedBeforePush(r)) return r;
     if (r.relaxed.unsettled)
       warn(format("the relaxation's stick/slip sets cycled; %d contact nodes were still flipping (the "
                   "push starts from the last equilibrium)", r.relaxed.unsettled));
@@ -93,6 +83,13 @@ class MeshRun {
   }
 
  private:
+  bool stoppedBeforePush(MeshRunResult& r) const {
+    if (!stop_ || !stop_()) return false;
+    r.stopped_before_push = r.sim.interrupted = true;
+    r.sim.stop_reason = "interrupted before the push started";
+    return true;
+  }
+
   std::unique_ptr<Integrator> integrator(const BlockModel& block, MeshRunResult& r) const {
     if (spec_.integrator == IntegratorKind::Explicit) {
       auto ex = std::make_unique<ExplicitIntegrator>(block, r.relaxed, spec_.explicit_options);
@@ -133,18 +130,6 @@ class MeshRun {
   std::function<bool()> stop_;
 };
 
-// The error estimate (Richardson with order p) of the first mesh's value: |mu_h -
-// mu_h'| / (r^p - 1) when the second mesh is the coarser, r^p / (r^p - 1) times it
-// when it is the finer.
-double richardsonError(double dx, double dx_second, double order, std::optional<double> a,
-                       std::optional<double> b) {
-  if (!a || !b) return NAN;
-  const double r = std::max(dx, dx_second) / std::min(dx, dx_second);
-  const double rp = std::pow(r, order);
-  const double f = dx_second > dx ? 1.0 / (rp - 1.0) : rp / (rp - 1.0);
-  return f * std::abs(*a - *b);
-}
-
 void writeRunFile(const RunSpec& spec, const RunResult& res, RunFile& file) {
   const MeshRunResult& m = res.first;
   const Energies& e = m.energies;
@@ -180,6 +165,15 @@ void writeRunFile(const RunSpec& spec, const RunResult& res, RunFile& file) {
 }
 
 }  // namespace
+
+double richardsonError(double dx, double dx_second, double order, std::optional<double> mu,
+                       std::optional<double> mu_second) {
+  if (!mu || !mu_second) return NAN;
+  const double r = std::max(dx, dx_second) / std::min(dx, dx_second);
+  const double rp = std::pow(r, order);
+  const double f = dx_second > dx ? 1.0 / (rp - 1.0) : rp / (rp - 1.0);
+  return f * std::abs(*mu - *mu_second);
+}
 
 RunResult simulate(const RunSpec& spec, RunObserver* observer) {
   const bool estimate = spec.error.enabled;
@@ -223,12 +217,9 @@ RunResult simulate(const RunSpec& spec, RunObserver* observer) {
     }
   }, estimate ? 2 : 1);
 
-  const auto stoppedEarly = [](const MeshRunResult& m) {
-    return m.sim.interrupted && m.sim.stop_reason == kBeforePush;
-  };
   res.diverged = res.first.sim.diverged;
   res.interrupted = res.first.sim.interrupted || (res.second && res.second->sim.interrupted && !res.diverged);
-  res.stopped_before_push = stoppedEarly(res.first) && (!res.second || stoppedEarly(*res.second));
+  res.stopped_before_push = res.first.stopped_before_push && (!res.second || res.second->stopped_before_push);
   if (res.interrupted) return res;  // the checkpoints hold the state; nothing is written
   if (res.second && !res.diverged) {
     res.mu_M_error = richardsonError(spec.mesh.dx, spec.error.mesh.dx, spec.error.order, res.first.mu_M,

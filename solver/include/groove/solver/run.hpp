@@ -90,6 +90,7 @@ struct MeshRunResult {
   StableStep stable;             ///< the explicit integrator's stable step (zero for implicit)
   double dt = 0;                 ///< the explicit step (0 for implicit)
   int threads = 0;               ///< OpenMP threads it ran on
+  bool stopped_before_push = false;  ///< a stop request came before its push began
 };
 
 struct RunResult {
@@ -102,6 +103,12 @@ struct RunResult {
   /// the relaxation): nothing to resume, nothing written.
   bool stopped_before_push = false;
 };
+
+/// The discretisation error of mu_h (Richardson with order p) from the same run on a
+/// second mesh: |mu_h - mu_h'| / (r^p - 1) when that mesh is the coarser (dx' = r dx),
+/// r^p / (r^p - 1) times the difference when it is the finer. NaN when either is missing.
+double richardsonError(double dx, double dx_second, double order, std::optional<double> mu,
+                       std::optional<double> mu_second);
 
 /// Runs the spec. Throws ParameterError for inputs that do not fit (a checkpoint of
 /// another run: "resume"), CheckpointError never (it becomes ParameterError("resume")).
