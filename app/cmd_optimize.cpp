@@ -40,6 +40,106 @@ namespace fs = std::filesystem;
 std::string num(double x) { return shortest(x); }
 nlohmann::json orNull(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
+// The FEM runs of the closed loop: every run through the cache, a round's runs side
+// by side within the thread budget, one progress line per running run, and each
+// proposal's error-bar run (the design on the error mesh, Richardson with order 1,
+// the convergence study's conservative assumption). In a round of one (corrected,
+// likely to land) proposal its error run starts beside it on the otherwise idle
+// thread and is stopped if the proposal misses; in a round of several, an error run
+// waits for its proposal and runs only if it landed (a run beside the others would
+// slow them for a likely miss).
+class FemRounds {
+ public:
+  FemRounds(const std::string& cache_dir, bool quiet, double dx, double error_dx,
+            std::function<CaseInputs(const GrooveDesign&)> case_for)
+      : cache_(cache_dir), progress_("optimize", quiet), dx_(dx), error_dx_(error_dx),
+        case_for_(std::move(case_for)) {}
+
+  std::vector<FemPoint> evaluate(const std::vector<GrooveDesign>& gs, const std::function<bool(double)>& keep) {
+    enum class Outcome { Running, Landed, Missed };
+    const int n = int(gs.size());
+    const bool speculate = n == 1;
+    std::vector<FemPoint> pts(gs.size());
+    std::vector<std::string> labels, error_labels;
+    std::vector<Outcome> outcome(gs.size(), Outcome::Running);
+    for (const auto& g : gs) {
+      labels.push_back(label(g));
+      error_labels.push_back(labels.back() + " (error mesh dx " + num(error_dx_).substr(0, 6) + ")");
+    }
+    std::vector<CaseResult> errors(gs.size());
+    std::mutex decide;  // an outcome and the cancel of its error run, as one step
+    std::condition_variable decided;
+    scheduler_.run(error_dx_ > 0 ? 2 * n : n, [&](int t) {
+      const std::size_t i = std::size_t(t % n);
+      CaseProgress::Observer& error_run = progress_.observer(error_labels[i]);
+      if (t < n) {
+        pts[i] = point(gs[i], runCase(case_for_(gs[i]), labels[i]));
+        std::lock_guard<std::mutex> lock(decide);
+        outcome[i] = keep(pts[i].mu_fem) ? Outcome::Landed : Outcome::Missed;
+        if (outcome[i] == Outcome::Missed) error_run.cancel();
+        decided.notify_all();
+        return;
+      }
+      {
+        std::unique_lock<std::mutex> lock(decide);
+        if (!speculate) decided.wait(lock, [&] { return outcome[i] != Outcome::Running; });
+        if (outcome[i] == Outcome::Missed) return;
+      }
+      errors[i] = runCase(errorMesh(gs[i]), error_labels[i]);
+    });
+    for (std::size_t i = 0; i < gs.size(); ++i)
+      if (outcome[i] == Outcome::Landed && errors[i].status != "interrupted" && !errors[i].run_file.empty())
+        setErrorBar(pts[i], errors[i]);
+    return pts;
+  }
+
+  /// The error bar of a point evaluated without one: a run of its own.
+  void errorBar(FemPoint& f) {
+    setErrorBar(f, runCase(errorMesh(f.design), "error bar (dx " + num(error_dx_).substr(0, 6) + ")"));
+  }
+
+ private:
+  std::string label(const GrooveDesign& g) {
+    const std::string l = "evaluation " + std::to_string(++proposals_);
+    progress_.say(l + ": n_x " + std::to_string(g.nx) + ", l_g " + num(g.grooveWidth()).substr(0, 8) +
+                  ", d " + num(g.depth).substr(0, 8) + " ...");
+    return l;
+  }
+  CaseResult runCase(const CaseInputs& c, const std::string& l) {
+    const CaseResult r = cache_.run(c, &progress_.observer(l));
+    progress_.finish(l);
+    progress_.say(l + ": mu_M (FEM) " + num(r.mu_M).substr(0, 8) + " (" + r.status + ", " +
+                  num(r.wall_s).substr(0, 6) + " s)");
+    return r;
+  }
+  static FemPoint point(const GrooveDesign& g, const CaseResult& r) {
+    FemPoint f;
+    f.design = g;
+    f.mu_fem = r.periodic || r.cycles > 0 ? r.mu_M : NAN;
+    f.periodic = r.periodic;
+    f.run_file = r.run_file;
+    f.status = r.status + (r.message.empty() ? "" : ": " + r.message);
+    return f;
+  }
+  CaseInputs errorMesh(const GrooveDesign& g) const {
+    CaseInputs c = case_for_(g);
+    c["dx"] = num(error_dx_);
+    return c;
+  }
+  void setErrorBar(FemPoint& f, const CaseResult& r) const {
+    f.mu_second = r.mu_M;
+    f.mu_error = richardsonError(dx_, error_dx_, 1.0, f.mu_fem, r.mu_M);
+    f.error_run_file = r.run_file;
+  }
+
+  RunCache cache_;
+  CaseProgress progress_;
+  const RunScheduler scheduler_;
+  int proposals_ = 0;
+  double dx_, error_dx_;
+  std::function<CaseInputs(const GrooveDesign&)> case_for_;
+};
+
 class OptimizeCommand : public Command {
  public:
   void setup(CLI::App& cmd) override {
@@ -233,95 +333,16 @@ class OptimizeCommand : public Command {
     if (!json_ || isatty(STDERR_FILENO)) std::fprintf(stderr, "%s\n", s.c_str());
   }
 
-  // The FEM side of the closed loop: every run through the cache, the runs of a
-  // round side by side within the thread budget, one progress line per running run.
+  // The FEM side of the closed loop (FemRounds below).
   VerifyResult verifyWithFem() const {
-    RunCache cache(cache_dir_);
     fs::create_directories(cache_dir_);
-    CaseProgress progress("optimize", json_ && !isatty(STDERR_FILENO));
-    const RunScheduler scheduler;
-    int proposals = 0;
-    auto label = [&](const GrooveDesign& g) {
-      const std::string l = "evaluation " + std::to_string(++proposals);
-      progress.say(l + ": n_x " + std::to_string(g.nx) + ", l_g " + num(g.grooveWidth()).substr(0, 8) +
-                   ", d " + num(g.depth).substr(0, 8) + " ...");
-      return l;
-    };
-    auto runCase = [&](const CaseInputs& c, const std::string& l) {
-      const CaseResult r = cache.run(c, &progress.observer(l));
-      progress.finish(l);
-      progress.say(l + ": mu_M (FEM) " + num(r.mu_M).substr(0, 8) + " (" + r.status + ", " +
-                   num(r.wall_s).substr(0, 6) + " s)");
-      return r;
-    };
-    auto point = [](const GrooveDesign& g, const CaseResult& r) {
-      FemPoint f;
-      f.design = g;
-      f.mu_fem = r.periodic || r.cycles > 0 ? r.mu_M : NAN;
-      f.periodic = r.periodic;
-      f.run_file = r.run_file;
-      f.status = r.status + (r.message.empty() ? "" : ": " + r.message);
-      return f;
-    };
-    // The error bar: the design on the error mesh, Richardson with order 1 (the
-    // convergence study's conservative assumption).
-    auto errorMesh = [&](const GrooveDesign& g) {
-      CaseInputs c = caseFor(g);
-      c["dx"] = num(error_dx_);
-      return c;
-    };
-    auto setErrorBar = [&](FemPoint& f, const CaseResult& r) {
-      f.mu_second = r.mu_M;
-      f.mu_error = richardsonError(dx_, error_dx_, 1.0, f.mu_fem, r.mu_M);
-      f.error_run_file = r.run_file;
-    };
-    // A round's tasks: the proposals, then their error-mesh runs. In a round of one
-    // (corrected, likely to land) proposal its error run starts beside it on the
-    // otherwise idle thread and is stopped if the proposal misses; in a round of
-    // several, an error run waits for its proposal and runs only if it landed (a
-    // run beside the others would slow them for a likely miss).
-    enum class Outcome { Running, Landed, Missed };
+    FemRounds rounds(cache_dir_, json_ && !isatty(STDERR_FILENO), dx_, error_dx_,
+                     [this](const GrooveDesign& g) { return caseFor(g); });
     FemEvaluator fem;
     fem.evaluate = [&](const std::vector<GrooveDesign>& gs, const std::function<bool(double)>& keep) {
-      const int n = int(gs.size());
-      const bool speculate = n == 1;
-      std::vector<FemPoint> pts(gs.size());
-      std::vector<std::string> labels, error_labels;
-      std::vector<Outcome> outcome(gs.size(), Outcome::Running);
-      for (const auto& g : gs) {
-        labels.push_back(label(g));
-        error_labels.push_back(labels.back() + " (error mesh dx " + num(error_dx_).substr(0, 6) + ")");
-      }
-      std::vector<CaseResult> errors(gs.size());
-      std::mutex decide;  // an outcome and the cancel of its error run, as one step
-      std::condition_variable decided;
-      scheduler.run(error_dx_ > 0 ? 2 * n : n, [&](int t) {
-        const std::size_t i = std::size_t(t % n);
-        CaseProgress::Observer& error_run = progress.observer(error_labels[i]);
-        if (t < n) {
-          pts[i] = point(gs[i], runCase(caseFor(gs[i]), labels[i]));
-          std::lock_guard<std::mutex> lock(decide);
-          outcome[i] = keep(pts[i].mu_fem) ? Outcome::Landed : Outcome::Missed;
-          if (outcome[i] == Outcome::Missed) error_run.cancel();
-          decided.notify_all();
-          return;
-        }
-        {
-          std::unique_lock<std::mutex> lock(decide);
-          if (!speculate) decided.wait(lock, [&] { return outcome[i] != Outcome::Running; });
-          if (outcome[i] == Outcome::Missed) return;
-        }
-        errors[i] = runCase(errorMesh(gs[i]), error_labels[i]);
-      });
-      for (std::size_t i = 0; i < gs.size(); ++i)
-        if (outcome[i] == Outcome::Landed && errors[i].status != "interrupted" && !errors[i].run_file.empty())
-          setErrorBar(pts[i], errors[i]);
-      return pts;
+      return rounds.evaluate(gs, keep);
     };
-    if (error_dx_ > 0)
-      fem.errorBar = [&](FemPoint& f) {
-        setErrorBar(f, runCase(errorMesh(f.design), "error bar (dx " + num(error_dx_).substr(0, 6) + ")"));
-      };
+    if (error_dx_ > 0) fem.errorBar = [&](FemPoint& f) { rounds.errorBar(f); };
     return verifyDesign(p_, fem, vo_);
   }
 
