@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
     // dof classes as the integrator sets them: known, bulk, tangential contact, contact z
     std::vector<char> kind(n, 'b');
     for (int i = 0; i < n; ++i)
-      if (b.constraintMask()[i]) kind[i] = 'k';
+      if (b.constraintMask()[i] != DofConstraint::Free) kind[i] = 'k';
     for (int node : b.contact().nodes) {
       kind[3 * node + 2] = 'z';
       for (int k = 0; k < 2; ++k)

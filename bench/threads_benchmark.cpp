@@ -59,9 +59,9 @@ int main(int argc, char** argv) {
     std::vector<int> map(n, -1);
     int nb = 0, nt = 0;
     for (int i = 0; i < n; ++i)
-      if (!b.constraintMask()[i] && !face[i]) map[i] = nb++;
+      if (b.constraintMask()[i] == DofConstraint::Free && !face[i]) map[i] = nb++;
     for (int i = 0; i < n; ++i)
-      if (!b.constraintMask()[i] && face[i]) map[i] = nb + nt++;
+      if (b.constraintMask()[i] == DofConstraint::Free && face[i]) map[i] = nb + nt++;
     detail::SchurFactor sf;
     sf.compute(detail::submatrix(A, map, nb + nt, map, nb + nt), nb);
     sf.setSinglePrecision(true);

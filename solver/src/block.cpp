@@ -53,9 +53,9 @@ BlockModel::BlockModel(Mesh mesh, const GrooveDesign& design, const Material& ma
   plate_ = nodesOf(mesh_, group::plate);
   symmetry_ = nodesOf(mesh_, group::symmetry);
   if (plate_.empty()) throw std::invalid_argument("mesh has no plate face");
-  mask_.assign(numDofs(), 0);
-  for (int n : plate_) mask_[3 * n + 1] = 1;
-  for (int n : symmetry_) mask_[3 * n + 0] = 2;
+  mask_.assign(numDofs(), DofConstraint::Free);
+  for (int n : plate_) mask_[3 * n + 1] = DofConstraint::Plate;
+  for (int n : symmetry_) mask_[3 * n + 0] = DofConstraint::Symmetry;
 }
 
 Sample BlockModel::observe(double t, double U, double plate_force, const Eigen::VectorXd& v) const {

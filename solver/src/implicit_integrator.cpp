@@ -4,9 +4,12 @@
 #include <limits>
 #include <sstream>
 
+#include "face_dofs.hpp"
+#include "face_newton.hpp"
+#include "factor_cache.hpp"
 #include "groove/geometry/parameter.hpp"
-#include "implicit_factor.hpp"
 #include "sparse_util.hpp"
+#include "wall_clock.hpp"
 
 namespace groove {
 
@@ -24,34 +27,6 @@ void ImplicitOptions::validate() const {
 }
 
 
-namespace {
-// Friction force on a node F = -phi(s) v/s, phi = mu(s) f_z, and dF/dv.
-void friction(const FrictionLaw& law, double fz, const Eigen::Vector2d& v, Eigen::Vector2d& F,
-              Eigen::Matrix2d& J) {
-  const double s = v.norm();
-  const auto& f = law.parameters();
-  if (fz <= 0) {
-    F.setZero();
-    J.setZero();
-    return;
-  }
-  if (law.branch(s) == FrictionLaw::Branch::Static) {
-    // Linear, -mu(v_e+) fz / v_e v: the slope meets the weakening branch at v_e, so
-    // the stage equations always have a root (the paper's law jumps down by
-    // (mu_S - mu_K) v_e / v_c = 4e-4 there, and a node whose balance falls in that
-    // gap has none: Newton then fails at every step size).
-    const double c = (f.mu_s - (f.mu_s - f.mu_k) * f.ve / f.vc) * fz / f.ve;
-    F = -c * v;
-    J = -c * Eigen::Matrix2d::Identity();
-    return;
-  }
-  const Eigen::Vector2d e = v / s;
-  const double phi = law.mu(s) * fz, dphi = law.dmu(s) * fz;
-  F = -phi * e;
-  J = -(dphi * e * e.transpose() + (phi / s) * (Eigen::Matrix2d::Identity() - e * e.transpose()));
-}
-}  // namespace
-
 ImplicitIntegrator::ImplicitIntegrator(const BlockModel& block, const RelaxationResult& relaxed,
                                        ImplicitOptions opt)
     : block_(block), opt_(opt) {
@@ -66,10 +41,15 @@ ImplicitIntegrator::ImplicitIntegrator(const BlockModel& block, const Relaxation
   C_.makeCompressed();
   same_pattern_ = detail::samePattern(K_, C_);
   M_ = block.mass();
-  open_.assign(block.contact().nodes.size(), 0);
-  for (std::size_t i = 0; i < open_.size(); ++i) open_[i] = relaxed.state[i] == 'o';
-  setupFace();
-  classify();
+  gap_.assign(block.contact().nodes.size(), Gap::Closed);
+  for (std::size_t i = 0; i < gap_.size(); ++i)
+    if (relaxed.state[i] == ContactState::Open) gap_[i] = Gap::Open;
+  dofs_ = std::make_unique<detail::FaceDofs>(block);
+  dofs_->classify(gap_);
+  cache_ = std::make_unique<detail::FactorCache>(K_, C_, M_, *dofs_, opt_, stats_);
+  newton_ = std::make_unique<detail::FaceNewton>(
+      *dofs_, block.law(), detail::FaceNewtonOptions{opt_.newton_tol, opt_.refresh_ratio, block.loading().V},
+      stats_);
   const int ndof = block.numDofs();
   q_ = relaxed.u;
   v_ = Eigen::VectorXd::Zero(ndof);
@@ -94,42 +74,45 @@ void ImplicitIntegrator::products(const Eigen::VectorXd& x, Eigen::VectorXd& Kx,
   Cx = detail::symmetricProduct(C_, x);
 }
 
-// Whether the chord iteration should refresh its LU: when the iterations it still
-// needs at the last contraction (residual ratio^2 `ratio2`, the correction `togo`
-// times the tolerance) would cost more than a refresh, counted in flops (2/3 n^3
-// for the LU against ~20 n^2 for an iteration with its residuals), or when it
-// contracts by less than 0.9.
-bool ImplicitIntegrator::slowChord(double ratio2, double togo, int n) const {
-  if (opt_.refresh_ratio > 0) return ratio2 > opt_.refresh_ratio * opt_.refresh_ratio;
-  const double rho = std::sqrt(ratio2);
-  if (!(rho < 0.9)) return true;
-  if (togo <= 1.0) return false;
-  return std::log(togo) / -std::log(rho) > std::max(2.0, n / 30.0);
+detail::CachedFactor& ImplicitIntegrator::factor(double d) {
+  const int rung =
+      static_cast<int>(std::lround(opt_.rungs * std::log2(d / (trbdf2::d_over_h * h_ref_))));
+  return cache_->at(rung, d);
+}
+
+double ImplicitIntegrator::quantize(double h) const {
+  // Step sizes on the ladder h_ref 2^(k/rungs), so that factorizations can be reused.
+  const double r = opt_.rungs;
+  const double k = std::floor(r * std::log2(h / h_ref_) + 1e-9);
+  return h_ref_ * std::exp2(k / r);
 }
 
 bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
                                     const Eigen::VectorXd& vbase, const Eigen::VectorXd& Kqbase,
                                     double ts, Stage& out) {
-  Factor& F = factor(d);
-  const auto& law = block_.law();
+  detail::CachedFactor& F = factor(d);
   const auto& mask = block_.constraintMask();
-  const int nb = int(bulk_.size()), nt = int(face_.size()), nx = int(xface_.size());
-  const int nn = int(open_.size());
+  const auto& known = dofs_->known;
+  const auto& bulk = dofs_->bulk;
+  const auto& face = dofs_->face;
+  const auto& xface = dofs_->xface;
+  const int nb = int(bulk.size()), nt = int(face.size()), nx = dofs_->unknowns();
+  const int nn = dofs_->nodes();
   // Known velocities land the known dofs where they must be: q = q_base + d v
   // (closed contact: u_z = 0). Every stage velocity is vk + w, w = 0 on them.
   Eigen::VectorXd vk = Eigen::VectorXd::Zero(q_.size());
   const double U = drive_.displacement(ts);
-  for (int k : known_) vk[k] = ((mask[k] == 1 ? U : 0.0) - qbase[k]) / d;
+  for (int k : known) vk[k] = ((mask[k] == DofConstraint::Plate ? U : 0.0) - qbase[k]) / d;
   // The unknown w = v - vk (zero on the known dofs) is found as a correction to the
   // guess w_g (out.v on the free dofs): the right-hand side is the stage residual at
   // v_g = vk + w_g, r = M (v_base - v_g) + d (f_p - C v_g - K (q_base + d v_g)),
   // which is small, so solves in single precision keep the accuracy of double ones.
   Eigen::VectorXd wg = out.v;
-  for (int k : known_) wg[k] = 0;
+  for (int k : known) wg[k] = 0;
   const Eigen::VectorXd vg = vk + wg;
   // K v_g and C v_g from the guess's products: v_g differs from out.v on known dofs only.
   Eigen::VectorXd Kvg = out.Kv, Cvg = out.Cv;
-  for (int k : known_) {
+  for (int k : known) {
     const double dk = vg[k] - out.v[k];
     if (dk == 0.0) continue;
     for (fem::SparseMatrix::InnerIterator it(K_, k); it; ++it) Kvg[it.row()] += it.value() * dk;
@@ -138,208 +121,88 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
   const Eigen::VectorXd bfull =
       M_.cwiseProduct(vbase - vg) + d * (block_.pressureForce() - Cvg - Kqbase - d * Kvg);
   Eigen::VectorXd r(nb + nt), y;
-  for (int i = 0; i < nb; ++i) r[i] = bfull[bulk_[i]];
-  for (int j = 0; j < nt; ++j) r[nb + j] = bfull[face_[j]];
+  for (int i = 0; i < nb; ++i) r[i] = bfull[bulk[i]];
+  for (int j = 0; j < nt; ++j) r[nb + j] = bfull[face[j]];
   double ts0 = now();
   const Eigen::VectorXd gt = F.schur.condense(r, y);  // y: the forward solve, for expand()
   stats_.t_solve += now() - ts0;
   ++stats_.solves;
-  // The face equations for w itself: g = g_t + S w_g (condensing A w_g gives S w_g).
+  // The face equations for w itself: g = g_t + S w_g (condensing A w_g gives S w_g),
+  // and the closed nodes' normal forces, affine in x: f_z = fz0 + G_z x / d.
   Eigen::VectorXd wgx(nx), g, gzw;
-  for (int a = 0; a < nx; ++a) wgx[a] = wg[face_[xface_[a]]];
-  detail::symv(F.S, wgx, g);
-  detail::gemv(F.Gz, wgx, gzw);
-  for (int a = 0; a < nx; ++a) g[a] += gt[xface_[a]];
-  // Normal forces of the closed nodes, affine in x: f_z = fz0 + Gz x / d.
+  for (int a = 0; a < nx; ++a) wgx[a] = wg[face[xface[a]]];
+  F.face->applyS(wgx, g);
+  F.face->applyGz(wgx, gzw);
+  for (int a = 0; a < nx; ++a) g[a] += gt[xface[a]];
   Eigen::VectorXd fz0 = Eigen::VectorXd::Zero(nn);
   for (int i = 0; i < nn; ++i)
-    if (!open_[i]) fz0[i] = -(gt[zface_[i]] + gzw[i]) / d;
-
-  // Semismooth Newton on H(x) = S x - d F(x) - g.
-  Eigen::VectorXd vc = wgx;
-  std::vector<int> tslot(2 * nn, -1);  // (node, k) -> index in x
-  for (int i = 0; i < 2 * nn; ++i)
-    if (tslot_face_[i] >= 0) tslot[i] = xslot_[tslot_face_[i]];
-  auto nodeVelocity = [&](const Eigen::VectorXd& x, int i) {
-    Eigen::Vector2d w;
-    for (int k = 0; k < 2; ++k) w[k] = tslot[2 * i + k] >= 0 ? x[tslot[2 * i + k]] : 0.0;
-    return w;  // symmetry x is known zero
-  };
-  Eigen::VectorXd fzu(nn);
-  auto normalForces = [&](const Eigen::VectorXd& x) {
-    detail::gemv(F.Gz, x, fzu);
-    fzu = fz0 + fzu / d;
-    for (int i = 0; i < nn; ++i)
-      if (open_[i]) fzu[i] = 0;
-  };
-  // The Jacobian's friction part, kept from the last residual evaluation and
-  // assembled only when the LU is refreshed: dF_i/dv_i per node and F_i/f_z per
-  // tangential dof (F is proportional to f_z, which depends on every v_c through Gz).
-  struct Linearization {
-    std::vector<Eigen::Matrix2d> J;
-    Eigen::VectorXd w;
-  };
-  auto residual = [&](const Eigen::VectorXd& x, Eigen::VectorXd& H, Linearization& lin) {
-    normalForces(x);
-    detail::symv(F.S, x, H);  // S is symmetric
-    H -= g;
-    lin.J.resize(nn);
-    lin.w.setZero(nx);
-    for (int i = 0; i < nn; ++i) {
-      Eigen::Vector2d Fi;
-      const Eigen::Vector2d w = nodeVelocity(x, i);
-      const double fz = std::max(fzu[i], 0.0);
-      friction(law, fz, w, Fi, lin.J[i]);
-      for (int k = 0; k < 2; ++k) {
-        const int a = tslot[2 * i + k];
-        if (a < 0) continue;
-        H[a] -= d * Fi[k];
-        if (fz > 0) lin.w[a] = Fi[k] / fz;
-      }
-    }
-    return H.squaredNorm();
-  };
-  // Assembled straight into the LU's single-precision storage, in one pass over S.
-  auto jacobian = [&](const Linearization& lin, Eigen::MatrixXf& J) {
-    J.resize(nx, nx);
-    for (int b = 0; b < nx; ++b) {
-      const double* Sb = F.S.col(b).data();
-      const double* Gb = F.Gz.col(b).data();
-      float* Jb = J.col(b).data();
-      for (int a = 0; a < nx; ++a) {
-        const int g = F.gz_row[a];
-        Jb[a] = float(g < 0 ? Sb[a] : Sb[a] - lin.w[a] * Gb[g]);
-      }
-    }
-    for (int i = 0; i < nn; ++i)
-      for (int k = 0; k < 2; ++k) {
-        const int a = tslot[2 * i + k];
-        if (a < 0) continue;
-        for (int l = 0; l < 2; ++l) {
-          const int b = tslot[2 * i + l];
-          if (b < 0) continue;
-          const int g = F.gz_row[a];
-          const double Jab = (g < 0 ? F.S(a, b) : F.S(a, b) - lin.w[a] * F.Gz(g, b)) - d * lin.J[i](k, l);
-          J(a, b) = float(Jab);
-        }
-      }
-  };
-  Eigen::VectorXd H, Ht, vt;
-  Linearization lin, lint;
-  const double V = block_.loading().V;
-  {
-    ++stats_.stages;
-    const double tn = now();
-    double phi = residual(vc, H, lin);
-    bool converged = false;
-    // Chord iterations on a cached LU of S - d J, refreshed when it stops
-    // paying: a line search that fails, or a contraction too slow for the
-    // iterations still to go (slowChord).
-    // The law is piecewise linear, so with a fresh LU and the right branches one
-    // iteration is exact; in long sticking phases the same LU serves many steps.
-    bool fresh = false;
-    for (int it = 0; it < 60 && !converged; ++it) {
-      ++stats_.newton_iterations;
-      if (!F.lu_valid) {
-        const double t0 = now();
-        jacobian(lin, F.lu.matrix());
-        F.lu.factorize();
-        stats_.t_lu += now() - t0;
-        F.lu_valid = true;
-        fresh = true;
-        ++stats_.lu;
-      }
-      const Eigen::VectorXd dv = -F.lu.solve(H);
-      if (!dv.allFinite()) return false;
-      double step = 1.0, phit = 0;
-      bool descent = false;
-      for (int ls = 0; ls < 30; ++ls) {
-        vt = vc + step * dv;
-        phit = residual(vt, Ht, lint);
-        if (phit <= (1.0 - 1e-4 * step) * phi || phit == 0.0) { descent = true; break; }
-        step *= 0.5;
-      }
-      if (!descent) {
-        if (fresh) return false;  // even a fresh Jacobian finds no descent
-        F.lu_valid = false;       // retry with a fresh one
-        continue;
-      }
-      const double scale = V + vc.cwiseAbs().maxCoeff(), dvmax = dv.cwiseAbs().maxCoeff();
-      converged = (step == 1.0 && dvmax <= opt_.newton_tol * scale) || phit == 0.0;
-      if (!converged && slowChord(phit / phi, dvmax / (opt_.newton_tol * scale), nx)) F.lu_valid = false;
-      vc.swap(vt);
-      H.swap(Ht);
-      std::swap(lin, lint);
-      phi = phit;
-      fresh = false;
-    }
-    stats_.t_newton += now() - tn;
-    if (!converged) {
-      Eigen::Index a = 0;
-      H.cwiseAbs().maxCoeff(&a);  // where the friction balance is worst
-      if (H.size() > 0) worst_dof_ = face_[xface_[a]];
-      return false;
-    }
-    Eigen::VectorXd wt = Eigen::VectorXd::Zero(nt);
-    for (int a = 0; a < nx; ++a) wt[xface_[a]] = vc[a] - wgx[a];
-    ts0 = now();
-    const Eigen::VectorXd vb = F.schur.expand(y, wt);  // the bulk's correction
-    stats_.t_solve += now() - ts0;
-    out.v = vk;
-    for (int i = 0; i < nb; ++i) out.v[bulk_[i]] = wg[bulk_[i]] + vb[i];
-    for (int a = 0; a < nx; ++a) out.v[face_[xface_[a]]] = vc[a];
-    out.q = qbase + d * out.v;
-    out.a = (out.v - vbase) / d;
-    products(out.v, out.Kv, out.Cv);
-    out.Kq = Kqbase + d * out.Kv;
-    normalForces(vc);
-    out.fz = fzu.cwiseMax(0.0);
-    return out.v.allFinite();
+    if (!dofs_->open(i)) fz0[i] = -(gt[dofs_->zface[i]] + gzw[i]) / d;
+  Eigen::VectorXd x = wgx;
+  if (!newton_->solve(*F.face, d, g, fz0, x)) {
+    if (newton_->worst() >= 0) worst_dof_ = face[xface[newton_->worst()]];
+    return false;
   }
+  Eigen::VectorXd wt = Eigen::VectorXd::Zero(nt);
+  for (int a = 0; a < nx; ++a) wt[xface[a]] = x[a] - wgx[a];
+  ts0 = now();
+  const Eigen::VectorXd vb = F.schur.expand(y, wt);  // the bulk's correction
+  stats_.t_solve += now() - ts0;
+  out.v = vk;
+  for (int i = 0; i < nb; ++i) out.v[bulk[i]] = wg[bulk[i]] + vb[i];
+  for (int a = 0; a < nx; ++a) out.v[face[xface[a]]] = x[a];
+  out.q = qbase + d * out.v;
+  out.a = (out.v - vbase) / d;
+  products(out.v, out.Kv, out.Cv);
+  out.Kq = Kqbase + d * out.Kv;
+  out.fz = newton_->normalForces();
+  return out.v.allFinite();
 }
 
 void ImplicitIntegrator::reactions(Stage& s) const {
   // On the known dofs: the substrate / plate force M a - (f_p - K q - C v), from the
   // stage's carried products; zero elsewhere, where it balances. Only the accepted
-  // step's end needs it, and only on the plate and the contact (mask 2, the symmetry
-  // face's reactions, are not used).
+  // step's end needs it, and only on the plate and the contact (the symmetry face's
+  // reactions are not used).
   s.f_sub = Eigen::VectorXd::Zero(q_.size());
   const Eigen::VectorXd& fp = block_.pressureForce();
   const auto& mask = block_.constraintMask();
-  for (int k : known_)
-    if (mask[k] != 2) s.f_sub[k] = M_[k] * s.a[k] - fp[k] + s.Kq[k] + s.Cv[k];
+  for (int k : dofs_->known)
+    if (mask[k] != DofConstraint::Symmetry) s.f_sub[k] = M_[k] * s.a[k] - fp[k] + s.Kq[k] + s.Cv[k];
 }
 
 double ImplicitIntegrator::errorNorm(double h, double d, const Stage& sg, const Stage& s1) {
-  Factor& F = factor(d);
-  const int ndof = block_.numDofs(), nb = int(bulk_.size()), nt = int(face_.size());
-  const int nx = int(xface_.size());
+  detail::CachedFactor& F = factor(d);
+  const auto& bulk = dofs_->bulk;
+  const auto& face = dofs_->face;
+  const auto& xface = dofs_->xface;
+  const int ndof = block_.numDofs(), nb = int(bulk.size()), nt = int(face.size());
+  const int nx = dofs_->unknowns();
   Eigen::VectorXd rq(ndof), rv(ndof), Krq(ndof);
   for (int i = 0; i < ndof; ++i) {
     rq[i] = trbdf2::errorFromSlopes(h, v_[i], sg.v[i], s1.v[i]);
     rv[i] = trbdf2::errorFromSlopes(h, a_[i], sg.a[i], s1.a[i]);
     Krq[i] = trbdf2::errorFromSlopes(h, Kv_[i], sg.Kv[i], s1.Kv[i]);  // K rq: it is linear
   }
-  for (int k : known_) {
+  for (int k : dofs_->known) {
     if (rq[k] != 0.0)
       for (fem::SparseMatrix::InnerIterator it(K_, k); it; ++it) Krq[it.row()] -= it.value() * rq[k];
     rq[k] = rv[k] = 0;
   }
-  // Filter through (I - d J)^-1: (A - d J_F) e_v = M r_v - d K r_q on the free
+  // Filter through (I - d J)^-1 (the face Newton's last linearization): (A - d J_F) e_v = M r_v - d K r_q on the free
   // dofs (the closed contact holds: e = 0 there).
   const Eigen::VectorXd rhs = M_.cwiseProduct(rv) - d * Krq;
   Eigen::VectorXd r(nb + nt), y;
-  for (int i = 0; i < nb; ++i) r[i] = rhs[bulk_[i]];
-  for (int j = 0; j < nt; ++j) r[nb + j] = rhs[face_[j]];
+  for (int i = 0; i < nb; ++i) r[i] = rhs[bulk[i]];
+  for (int j = 0; j < nt; ++j) r[nb + j] = rhs[face[j]];
   double ts0 = now();
   const Eigen::VectorXd gt = F.schur.condense(r, y);
   stats_.t_solve += now() - ts0;
   ++stats_.solves;
   Eigen::VectorXd gx(nx);
-  for (int a = 0; a < nx; ++a) gx[a] = gt[xface_[a]];
-  const Eigen::VectorXd ex = F.lu.solve(gx);
+  for (int a = 0; a < nx; ++a) gx[a] = gt[xface[a]];
+  const Eigen::VectorXd ex = F.face->solve(gx);
   Eigen::VectorXd et = Eigen::VectorXd::Zero(nt);
-  for (int a = 0; a < nx; ++a) et[xface_[a]] = ex[a];
+  for (int a = 0; a < nx; ++a) et[xface[a]] = ex[a];
   ts0 = now();
   const Eigen::VectorXd eb = F.schur.expand(y, et);
   stats_.t_solve += now() - ts0;
@@ -356,9 +219,89 @@ double ImplicitIntegrator::errorNorm(double h, double d, const Stage& sg, const 
       worst_dof_ = dof;
     }
   };
-  for (int i = 0; i < nb; ++i) account(bulk_[i], eb[i]);
-  for (int a = 0; a < nx; ++a) account(face_[xface_[a]], ex[a]);
+  for (int i = 0; i < nb; ++i) account(bulk[i], eb[i]);
+  for (int a = 0; a < nx; ++a) account(face[xface[a]], ex[a]);
   return std::isfinite(err) ? err : INFINITY;
+}
+
+std::string ImplicitIntegrator::stepSizeFailure(bool newton_failed) const {
+  std::ostringstream s;
+  s << "step size fell below dt-min = " << opt_.dt_min << " at step " << stats_.accepted + 1
+    << ", t = " << t_ << " ("
+    << (newton_failed ? "the contact-face Newton did not converge; its residual is largest"
+                      : "error control: the local error is largest");
+  if (worst_dof_ >= 0) {
+    const int n = worst_dof_ / 3;
+    const auto x = block_.mesh().nodes.row(n);
+    s << " at dof u_" << "xyz"[worst_dof_ % 3] << " of node " << n << ", (x, y, z) = (" << x(0)
+      << ", " << x(1) << ", " << x(2) << ")";
+  }
+  s << ")";
+  return s.str();
+}
+
+// The energy flows over an accepted step to s1, by the trapezoid rule (the powers at
+// t_n are the ones computed at the end of the last step); returns the plate force at its end.
+double ImplicitIntegrator::accountEnergies(double h, const Stage& s1) {
+  const auto& c = block_.contact();
+  const double r = block_.reportFactor();
+  auto frictionPower = [&](const Eigen::VectorXd& v, const Eigen::VectorXd& fz) {
+    double p = 0;
+    for (std::size_t i = 0; i < c.nodes.size(); ++i) {
+      const int n = c.nodes[i];
+      const Eigen::Vector2d w(v[3 * n], v[3 * n + 1]);
+      Eigen::Vector2d F;
+      Eigen::Matrix2d J;
+      detail::nodeFriction(block_.law(), fz[i], w, F, J);
+      p -= F.dot(w);
+    }
+    return p;
+  };
+  double FT1 = 0;
+  for (int n : block_.plateNodes()) FT1 += s1.f_sub[3 * n + 1];
+  const double dU = drive_.displacement(t_ + h) - drive_.displacement(t_);
+  e_.plate_work += r * 0.5 * (FT_ + FT1) * dU;
+  e_.pressure_work += r * block_.pressureForce().dot(s1.q - q_);
+  const double visc1 = s1.v.dot(s1.Cv), fric1 = frictionPower(s1.v, s1.fz);
+  e_.viscous += r * 0.5 * h * (visc_power_ + visc1);
+  e_.friction += r * 0.5 * h * (fric_power_ + fric1);
+  visc_power_ = visc1;
+  fric_power_ = fric1;
+  return FT1;
+}
+
+std::vector<int> ImplicitIntegrator::switchContacts() {
+  // Open where the substrate would pull, close on return to z = 0.
+  const auto& c = block_.contact();
+  bool switched = false;
+  std::vector<int> landed;
+  for (std::size_t i = 0; i < c.nodes.size(); ++i) {
+    const int n = c.nodes[i];
+    if (gap_[i] == Gap::Closed && fz_[i] < 0) {
+      gap_[i] = Gap::Open;
+      switched = true;
+    } else if (gap_[i] == Gap::Open && q_[3 * n + 2] < 0) {
+      // Land it on z = 0 now: a known velocity -u_z/d that closes the gap within
+      // the next stage would grow without bound as d shrinks.
+      gap_[i] = Gap::Closed;
+      switched = true;
+      const int k = 3 * n + 2;
+      for (fem::SparseMatrix::InnerIterator it(K_, k); it; ++it) {
+        Kq_[it.row()] -= it.value() * q_[k];
+        Kv_[it.row()] -= it.value() * v_[k];
+      }
+      for (fem::SparseMatrix::InnerIterator it(C_, k); it; ++it) Cv_[it.row()] -= it.value() * v_[k];
+      q_[k] = 0;
+      v_[k] = 0;  // an inelastic landing
+      landed.push_back(3 * n + 2);
+    }
+    if (gap_[i] == Gap::Open || fz_[i] < 0) fz_[i] = 0;
+  }
+  if (switched) {
+    ++stats_.contact_switches;
+    dofs_->classify(gap_);
+  }
+  return landed;
 }
 
 void ImplicitIntegrator::step() {
@@ -390,55 +333,20 @@ void ImplicitIntegrator::step() {
       ++stats_.rejected;
       h_ = quantize(ctl_.reject(h, err));
       if (h_ < opt_.dt_min) {
-        std::ostringstream s;
-        s << "step size fell below dt-min = " << opt_.dt_min << " at step " << stats_.accepted + 1
-          << ", t = " << t_ << " ("
-          << (ok ? "error control: the local error is largest" : "the contact-face Newton did not converge; "
-                                                                  "its residual is largest");
-        if (worst_dof_ >= 0) {
-          const int n = worst_dof_ / 3;
-          const auto x = block_.mesh().nodes.row(n);
-          s << " at dof u_" << "xyz"[worst_dof_ % 3] << " of node " << n << ", (x, y, z) = (" << x(0)
-            << ", " << x(1) << ", " << x(2) << ")";
-        }
-        s << ")";
-        diagnosis_ = s.str();
+        diagnosis_ = stepSizeFailure(!ok);
         return;
       }
       continue;
     }
-    // Accept: energies by the trapezoid rule over the step, then the new state.
+    // Accept: the energies over the step, then the new state.
     reactions(s1);
-    const double r = block_.reportFactor();
-    auto frictionPower = [&](const Eigen::VectorXd& v, const Eigen::VectorXd& fz) {
-      double p = 0;
-      for (std::size_t i = 0; i < c.nodes.size(); ++i) {
-        const int n = c.nodes[i];
-        const Eigen::Vector2d w(v[3 * n], v[3 * n + 1]);
-        Eigen::Vector2d F;
-        Eigen::Matrix2d J;
-        friction(block_.law(), fz[i], w, F, J);
-        p -= F.dot(w);
-      }
-      return p;
-    };
-    double FT1 = 0;
-    for (int n : block_.plateNodes()) FT1 += s1.f_sub[3 * n + 1];
-    const double dU = drive_.displacement(t_ + h) - drive_.displacement(t_);
-    e_.plate_work += r * 0.5 * (FT_ + FT1) * dU;
-    e_.pressure_work += r * block_.pressureForce().dot(s1.q - q_);
-    // Trapezoid rule; the powers at t_n are the ones computed at the end of the last step.
-    const double visc1 = s1.v.dot(s1.Cv), fric1 = frictionPower(s1.v, s1.fz);
-    e_.viscous += r * 0.5 * h * (visc_power_ + visc1);
-    e_.friction += r * 0.5 * h * (fric_power_ + fric1);
-    visc_power_ = visc1;
-    fric_power_ = fric1;
+    const double FT1 = accountEnergies(h, s1);
     for (std::size_t i = 0; i < c.nodes.size(); ++i) {
       const int n = c.nodes[i];
       fz_[i] = s1.f_sub[3 * n + 2];
       Eigen::Vector2d F;
       Eigen::Matrix2d J;
-      friction(block_.law(), s1.fz[i], Eigen::Vector2d(s1.v[3 * n], s1.v[3 * n + 1]), F, J);
+      detail::nodeFriction(block_.law(), s1.fz[i], Eigen::Vector2d(s1.v[3 * n], s1.v[3 * n + 1]), F, J);
       ft_.row(i) = F.transpose();
     }
     q_ = s1.q;
@@ -446,33 +354,7 @@ void ImplicitIntegrator::step() {
     Kq_ = s1.Kq;
     Kv_ = s1.Kv;
     Cv_ = s1.Cv;
-    // Contact switches: open where the substrate would pull, close on return to z = 0.
-    bool switched = false;
-    std::vector<int> landed;
-    for (std::size_t i = 0; i < c.nodes.size(); ++i) {
-      const int n = c.nodes[i];
-      if (!open_[i] && fz_[i] < 0) { open_[i] = 1; switched = true; }
-      else if (open_[i] && q_[3 * n + 2] < 0) {
-        // Land it on z = 0 now: a known velocity -u_z/d that closes the gap within
-        // the next stage would grow without bound as d shrinks.
-        open_[i] = 0;
-        switched = true;
-        const int k = 3 * n + 2;
-        for (fem::SparseMatrix::InnerIterator it(K_, k); it; ++it) {
-          Kq_[it.row()] -= it.value() * q_[k];
-          Kv_[it.row()] -= it.value() * v_[k];
-        }
-        for (fem::SparseMatrix::InnerIterator it(C_, k); it; ++it) Cv_[it.row()] -= it.value() * v_[k];
-        q_[k] = 0;
-        v_[k] = 0;  // an inelastic landing
-        landed.push_back(3 * n + 2);
-      }
-      if (open_[i] || fz_[i] < 0) fz_[i] = 0;
-    }
-    if (switched) {
-      ++stats_.contact_switches;
-      classify();
-    }
+    const std::vector<int> landed = switchContacts();
     if (!landed.empty()) {
       // A landing is an inelastic impact: the energy it removes (the kinetic energy
       // of v_z, the elastic energy of the small penetration) is work of the contact.

@@ -1,12 +1,13 @@
 // ImplicitIntegrator's checkpoint state: what save() writes is everything step()
-// carries from one step to the next except the chord Newton's LUs, which the
+// carries from one step to the next except the face Newton's factorizations, which the
 // boundaries drop in every run (simulation.hpp), so a resumed run is exact.
 #include <cmath>
 #include <stdexcept>
 
 #include "groove/solver/checkpoint.hpp"
 #include "groove/solver/implicit_integrator.hpp"
-#include "implicit_factor.hpp"
+#include "face_dofs.hpp"
+#include "factor_cache.hpp"
 
 namespace groove {
 
@@ -27,7 +28,9 @@ void ImplicitIntegrator::save(StateArchive& ar) const {
   ar.put("implicit.Cv", Cv_);
   ar.put("implicit.fz", fz_);
   ar.putMatrix("implicit.ft", ft_);
-  ar.put("implicit.open", std::vector<double>(open_.begin(), open_.end()));
+  std::vector<double> open(gap_.size());
+  for (std::size_t i = 0; i < gap_.size(); ++i) open[i] = gap_[i] == Gap::Open;
+  ar.put("implicit.open", open);
   ar.put("implicit.ctl.err_prev", ctl_.errorBefore());
   ar.put("implicit.ctl.rejected_last", (long long)ctl_.rejectedLast());
   e_.save(ar, "implicit.energy.");
@@ -42,13 +45,13 @@ void ImplicitIntegrator::save(StateArchive& ar) const {
   // The cached factorizations (which rungs, and their last use): the resumed run
   // evicts the same ones as the run that went on.
   std::vector<double> rungs, used;
-  for (const auto& [k, f] : cache_) {
+  for (const auto& [k, f] : cache_->entries()) {
     rungs.push_back(k);
     used.push_back(double(f->used));
   }
   ar.put("implicit.cache.rungs", rungs);
   ar.put("implicit.cache.used", used);
-  ar.put("implicit.cache.clock", (long long)use_clock_);
+  ar.put("implicit.cache.clock", (long long)cache_->clock());
 }
 
 void ImplicitIntegrator::load(const StateArchive& ar) {
@@ -71,8 +74,8 @@ void ImplicitIntegrator::load(const StateArchive& ar) {
   fz_ = ar.vector("implicit.fz", fz_.size());
   ar.getMatrix("implicit.ft", ft_);
   const auto& open = ar.array("implicit.open");
-  if (open.size() != open_.size()) throw std::runtime_error("checkpoint: another contact face");
-  for (std::size_t i = 0; i < open.size(); ++i) open_[i] = open[i] != 0;
+  if (open.size() != gap_.size()) throw std::runtime_error("checkpoint: another contact face");
+  for (std::size_t i = 0; i < open.size(); ++i) gap_[i] = open[i] != 0 ? Gap::Open : Gap::Closed;
   ctl_.restore(ar.real("implicit.ctl.err_prev"), ar.integer("implicit.ctl.rejected_last") != 0);
   e_.load(ar, "implicit.energy.");
   stats_.accepted = ar.integer("implicit.stats.accepted");
@@ -83,8 +86,8 @@ void ImplicitIntegrator::load(const StateArchive& ar) {
   stats_.contact_switches = ar.integer("implicit.stats.contact_switches");
   stats_.stages = ar.integer("implicit.stats.stages");
   stats_.solves = ar.integer("implicit.stats.solves");
-  classify();
-  cache_.clear();
+  dofs_->classify(gap_);
+  cache_->clear();
   const auto& rungs = ar.array("implicit.cache.rungs");
   const auto& used = ar.array("implicit.cache.used");
   for (std::size_t i = 0; i < rungs.size(); ++i) {
@@ -92,12 +95,10 @@ void ImplicitIntegrator::load(const StateArchive& ar) {
     const double h = h_ref_ * std::exp2(rungs[i] / double(opt_.rungs));
     factor(trbdf2::d_over_h * h).used = long(used[i]);
   }
-  use_clock_ = long(ar.integer("implicit.cache.clock"));
+  cache_->restoreClock(long(ar.integer("implicit.cache.clock")));
   checkpointBoundary();
 }
 
-void ImplicitIntegrator::checkpointBoundary() {
-  for (auto& [k, f] : cache_) f->lu_valid = false;
-}
+void ImplicitIntegrator::checkpointBoundary() { cache_->dropLinearizations(); }
 
 }  // namespace groove

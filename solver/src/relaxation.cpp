@@ -56,16 +56,17 @@ class ConstrainedSolve {
 };
 
 // Fixed dofs: the plate and symmetry constraints, u_z of closed contact nodes,
-// and u_x, u_y of the contact nodes marked stuck ('c') when `fix_stuck`.
-std::vector<char> fixedDofs(const BlockModel& block, const std::vector<char>& state, bool fix_stuck) {
+// and u_x, u_y of the contact nodes marked stuck when `fix_stuck`.
+std::vector<char> fixedDofs(const BlockModel& block, const std::vector<ContactState>& state,
+                            bool fix_stuck) {
   const auto& mask = block.constraintMask();
-  std::vector<char> fixed(mask.begin(), mask.end());
-  for (auto& f : fixed) f = f != 0;
+  std::vector<char> fixed(mask.size());
+  for (std::size_t d = 0; d < mask.size(); ++d) fixed[d] = mask[d] != DofConstraint::Free;
   const auto& nodes = block.contact().nodes;
   for (std::size_t i = 0; i < nodes.size(); ++i) {
-    if (state[i] == 'o') continue;
+    if (state[i] == ContactState::Open) continue;
     fixed[3 * nodes[i] + 2] = 1;
-    if (fix_stuck && state[i] == 'c') fixed[3 * nodes[i]] = fixed[3 * nodes[i] + 1] = 1;
+    if (fix_stuck && state[i] == ContactState::Stuck) fixed[3 * nodes[i]] = fixed[3 * nodes[i] + 1] = 1;
   }
   return fixed;
 }
@@ -81,7 +82,7 @@ RelaxationResult relax(const BlockModel& block, const RelaxationOptions& opt) {
   const Eigen::VectorXd& fp = block.pressureForce();
 
   RelaxationResult r;
-  r.state.assign(nc, 'c');
+  r.state.assign(nc, ContactState::Stuck);
   r.f_z = Eigen::VectorXd::Zero(nc);
   r.f_t = Eigen::MatrixX2d::Zero(nc, 2);  // lambda: tangential substrate force
   r.u = Eigen::VectorXd::Zero(ndof);
@@ -99,8 +100,8 @@ RelaxationResult relax(const BlockModel& block, const RelaxationOptions& opt) {
   bool refactor = true;
   for (r.iterations = 1; r.iterations <= opt.max_iterations; ++r.iterations) {
     if (refactor) {
-      std::vector<char> state(nc);
-      for (int i = 0; i < nc; ++i) state[i] = open[i] ? 'o' : 's';
+      std::vector<ContactState> state(nc);
+      for (int i = 0; i < nc; ++i) state[i] = open[i] ? ContactState::Open : ContactState::Slipping;
       r.factorizations += solver.factorize(K, fixedDofs(block, state, false), springs, kt);
       refactor = false;
     }
@@ -128,7 +129,7 @@ RelaxationResult relax(const BlockModel& block, const RelaxationOptions& opt) {
       }
       r.f_z[i] = std::max(fz, 0.0);
       fz_max = std::max(fz_max, r.f_z[i]);
-      const Eigen::Vector2d ut(mask[3 * n] ? 0.0 : r.u[3 * n], r.u[3 * n + 1]);
+      const Eigen::Vector2d ut(mask[3 * n] != DofConstraint::Free ? 0.0 : r.u[3 * n], r.u[3 * n + 1]);
       Eigen::Vector2d lam = r.f_t.row(i).transpose() - kt * ut;
       const double bound = mu_s * r.f_z[i];
       const bool slips = lam.norm() > bound;
@@ -136,7 +137,7 @@ RelaxationResult relax(const BlockModel& block, const RelaxationOptions& opt) {
       else u_stick = std::max(u_stick, kt * ut.norm());
       change = std::max(change, (lam - r.f_t.row(i).transpose()).norm());
       r.f_t.row(i) = lam.transpose();
-      r.state[i] = open[i] ? 'o' : (slips ? 's' : 'c');
+      r.state[i] = open[i] ? ContactState::Open : (slips ? ContactState::Slipping : ContactState::Stuck);
     }
     if (opened) { refactor = true; continue; }
     if (change <= opt.tol * fz_max && u_stick <= opt.tol * fz_max) break;
@@ -153,20 +154,20 @@ RelaxationResult relax(const BlockModel& block, const RelaxationOptions& opt) {
   // solve again: from the Uzawa sets this active-set loop needs a few rounds.
   Eigen::MatrixX2d dir = Eigen::MatrixX2d::Zero(nc, 2);
   for (int i = 0; i < nc; ++i)
-    if (r.state[i] == 's') dir.row(i) = r.f_t.row(i) / r.f_t.row(i).norm();
+    if (r.state[i] == ContactState::Slipping) dir.row(i) = r.f_t.row(i) / r.f_t.row(i).norm();
   for (int round = 0;; ++round) {
     r.factorizations += solver.factorize(K, fixedDofs(block, r.state, true), {}, 0.0);
     for (int pass = 0; pass < 50; ++pass) {
       Eigen::VectorXd f = fp;
       for (int i = 0; i < nc; ++i)
-        if (r.state[i] == 's')
+        if (r.state[i] == ContactState::Slipping)
           for (int k = 0; k < 2; ++k) f[3 * contact.nodes[i] + k] += mu_s * r.f_z[i] * dir(i, k);
       r.u = solver.solve(f);
       const Eigen::VectorXd Ku = K * r.u;
       double change = 0, fz_max = 0;
       for (int i = 0; i < nc; ++i) {
         const int n = contact.nodes[i];
-        if (r.state[i] == 'o') continue;
+        if (r.state[i] == ContactState::Open) continue;
         const double fz = Ku[3 * n + 2] - fp[3 * n + 2];
         change = std::max(change, std::abs(fz - r.f_z[i]));
         fz_max = std::max(fz_max, fz);
@@ -179,14 +180,14 @@ RelaxationResult relax(const BlockModel& block, const RelaxationOptions& opt) {
     for (int i = 0; i < nc; ++i) {
       const int n = contact.nodes[i];
       const Eigen::Vector2d ft = r.f_t.row(i).transpose();
-      if (r.state[i] == 'c' && ft.norm() > mu_s * r.f_z[i] * (1 + 1e-12)) {
-        r.state[i] = 's';
+      if (r.state[i] == ContactState::Stuck && ft.norm() > mu_s * r.f_z[i] * (1 + 1e-12)) {
+        r.state[i] = ContactState::Slipping;
         dir.row(i) = (ft / ft.norm()).transpose();
         ++flips;
-      } else if (r.state[i] == 's') {
+      } else if (r.state[i] == ContactState::Slipping) {
         const Eigen::Vector2d ut(r.u[3 * n], r.u[3 * n + 1]);
         if (ut.dot(dir.row(i).transpose()) > 0) {  // moved along its friction force
-          r.state[i] = 'c';
+          r.state[i] = ContactState::Stuck;
           ++flips;
         }
       }
@@ -201,8 +202,8 @@ RelaxationResult relax(const BlockModel& block, const RelaxationOptions& opt) {
     }
   }
   for (int i = 0; i < nc; ++i) {
-    r.slipping += r.state[i] == 's';
-    r.open += r.state[i] == 'o';
+    r.slipping += r.state[i] == ContactState::Slipping;
+    r.open += r.state[i] == ContactState::Open;
   }
   // F_T at U = 0: the y-force the plate exerts, K u - f_p on the plate's y dofs.
   const Eigen::VectorXd Ku = K * r.u;

@@ -41,7 +41,7 @@ TEST(Relaxation, ContactForcesCarryThePressureWithinCoulomb) {
     for (int i = 0; i < r.f_z.size(); ++i) {
       EXPECT_GE(r.f_z[i], 0.0);
       EXPECT_LE(r.f_t.row(i).norm(), 0.38 * r.f_z[i] * (1 + 1e-9));
-      if (r.state[i] == 'c') {  // stuck nodes did not move
+      if (r.state[i] == ContactState::Stuck) {  // stuck nodes did not move
         const int n = b.contact().nodes[i];
         EXPECT_LT(std::hypot(r.u[3 * n], r.u[3 * n + 1]), 1e-9 * 0.003);
       }

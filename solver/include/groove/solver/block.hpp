@@ -20,6 +20,18 @@
 
 namespace groove {
 
+/// What holds a dof: nothing, the plate (u_y = U), or the symmetry face of the half
+/// model (u_x = 0).
+enum class DofConstraint : char { Free = 0, Plate = 1, Symmetry = 2 };
+
+/// A contact node's unilateral contact: on the substrate (u_z = 0, carrying a
+/// normal force and friction) or off it.
+enum class Gap : char { Closed = 0, Open = 1 };
+
+/// A contact node's state in the relaxation: closed and stuck, closed and
+/// slipping at mu_S, or open (off the substrate).
+enum class ContactState : char { Stuck = 'c', Slipping = 's', Open = 'o' };
+
 /// Contact nodes with their tributary areas (a third of each contact triangle).
 struct ContactFace {
   std::vector<int> nodes;
@@ -47,8 +59,7 @@ class BlockModel {
   /// F_N = P_ext L W of the whole block.
   double normalForce() const { return loading_.pext * design_.L * design_.W; }
   /// Prescribed dofs that never move: u_y of the plate (offset by U), u_x of symmetry.
-  /// Returns a mask over dofs: 1 for plate y, 2 for symmetry x, 0 otherwise.
-  const std::vector<char>& constraintMask() const { return mask_; }
+  const std::vector<DofConstraint>& constraintMask() const { return mask_; }
 
   /// The observables of a state: F_T/F_N from the model's plate force, and S~ and
   /// v_max from the tangential velocities of the contact nodes. Shared by every
@@ -67,7 +78,7 @@ class BlockModel {
   Eigen::VectorXd mass_, f_p_;
   ContactFace contact_;
   std::vector<int> plate_, symmetry_;
-  std::vector<char> mask_;
+  std::vector<DofConstraint> mask_;
 };
 
 }  // namespace groove

@@ -7,28 +7,21 @@
 // + f_contact, for the stage velocity v. The plate, symmetry and closed-contact
 // normal dofs are known velocities; the iteration matrix A = M + d C + d^2 K is
 // constant for a given d, so it is factorized once per step size (step sizes are
-// quantized to a ladder 2^(k/rungs) and the factorizations cached) with the
-// whole contact face (tangential dofs and u_z) ordered last, which gives the
-// dense Schur complement on the face from the factor (solver/schur_factor.hpp).
-// The face unknowns are the tangential dofs and u_z of the open nodes; the
-// friction is solved there by a semismooth (chord) Newton with a line
-// search on a cached dense LU of S - d J, refreshed when convergence slows; the
-// law is piecewise linear, so with a fresh LU and the right branches one
-// iteration is exact, and in sticking phases one LU serves many steps.
+// quantized to a ladder 2^(k/rungs) and the factorizations cached: FactorCache)
+// with the whole contact face ordered last (FaceDofs). A stage condenses onto the
+// face, solves the friction there (FaceNewton on the step size's FaceSystem: the
+// face method), and expands back into the bulk: one forward and one back solve.
 // The normal contact forces that scale the friction are implicit too: they are
-// affine in the face unknowns (Gz: the closed u_z rows of the Schur complement), which
-// enters the Newton Jacobian (lagging them one step made the friction jump at
+// affine in the face unknowns (lagging them one step made the friction jump at
 // every step boundary, and the error control then held dt near 0.01). A node
 // whose normal force turns negative opens (its u_z joins the face unknowns) and
-// closes again when it comes back to z = 0; only the dense face system is cut
-// anew, the factorization (cached by step size) stays. The static branch of the friction uses
-// the slope mu(v_e+)/v_e, which closes the 4e-4 jump of the paper's law at v_e
-// (a node whose balance fell into that gap had no root at any step size).
+// closes again when it comes back to z = 0; only the face system is cut anew,
+// the factorization (cached by step size) stays.
 #include <Eigen/Core>
 #include <Eigen/Dense>
-#include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "groove/solver/block.hpp"
 #include "groove/solver/explicit_integrator.hpp"
@@ -38,6 +31,13 @@
 #include "groove/solver/time_control.hpp"
 
 namespace groove {
+
+namespace detail {
+class FaceDofs;
+class FaceNewton;
+class FactorCache;
+struct CachedFactor;
+}  // namespace detail
 
 struct ImplicitOptions {
   double tol = 1e-3;      ///< relative local-error tolerance (measured: mu_M within 0.02% of explicit)
@@ -54,6 +54,7 @@ struct ImplicitOptions {
   /// The sparse triangular solves with a single-precision copy of the factor (each
   /// stage solves for a correction to its guess, so they lose nothing measurable).
   bool single_solves = true;
+  std::string face_solver = "dense";  ///< the contact-face method (face_system.hpp)
   void validate() const;
 };
 
@@ -94,14 +95,13 @@ class ImplicitIntegrator : public Integrator {
   void checkpointBoundary() override;
 
  private:
-  struct Factor;   // A_bb factorization and the condensed S for one d
   struct Stage {
     Eigen::VectorXd q, v, a, f_sub;  // f_sub: substrate/plate reaction forces on known dofs
     Eigen::VectorXd fz;              // normal contact force per contact node (implicit)
     Eigen::VectorXd Kq, Kv, Cv;      // K q, K v, C v: carried from stage to stage
   };
-  Factor& factor(double d);
-  bool slowChord(double ratio2, double togo, int n) const;
+  /// The factorization of A(d) and its face system (made if missing).
+  detail::CachedFactor& factor(double d);
   /// out.v (with out.Kv, out.Cv) is the guess; Kqbase = K qbase.
   bool solveStage(double d, const Eigen::VectorXd& qbase, const Eigen::VectorXd& vbase,
                   const Eigen::VectorXd& Kqbase, double ts, Stage& out);
@@ -109,25 +109,21 @@ class ImplicitIntegrator : public Integrator {
   void reactions(Stage& s) const;  // s.f_sub from s.q, s.v, s.a
   double errorNorm(double h, double d, const Stage& sg, const Stage& s1);  // s0: the members
   double quantize(double h) const;
-  void setupFace();  // bulk and face dofs (fixed for the run)
-  void classify();   // known dofs and face unknowns from the open/closed contact nodes
+  /// After an accepted step: nodes open where the substrate would pull and close
+  /// on their return to z = 0; returns the u_z dofs that landed.
+  std::vector<int> switchContacts();
+  double accountEnergies(double h, const Stage& s1);  // returns F_T at the step's end
+  std::string stepSizeFailure(bool newton_failed) const;
 
   const BlockModel& block_;
   ImplicitOptions opt_;
   PlateDrive drive_;
   fem::SparseMatrix K_, C_;
   Eigen::VectorXd M_;
-  // dof classes: bulk (free, off the face), face (contact tangential and u_z, last
-  // in the factorization), known (plate y, symmetry x, u_z of closed contact)
-  std::vector<int> known_, bulk_, face_;
-  std::vector<int> face_node_;   // face dof -> contact node index
-  std::vector<int> tslot_face_;  // (contact node, k) -> face index of its tangential dof, or -1
-  std::vector<int> zface_;       // contact node -> face index of its u_z
-  std::vector<int> xface_, xslot_;  // face unknowns x -> face index; face index -> x or -1
-  std::vector<char> open_;       // per contact node
-  std::string open_key_;         // open_ as a string, to know when the face system changes
-  std::map<int, std::unique_ptr<Factor>> cache_;  // by step-size rung
-  long use_clock_ = 0;
+  std::vector<Gap> gap_;  // per contact node
+  std::unique_ptr<detail::FaceDofs> dofs_;
+  std::unique_ptr<detail::FactorCache> cache_;
+  std::unique_ptr<detail::FaceNewton> newton_;
   StepController ctl_;
   double t_ = 0, h_ = 0, h_last_ = 0, h_ref_ = 0;
   Eigen::VectorXd q_, v_, a_, fz_;

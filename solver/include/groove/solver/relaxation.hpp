@@ -25,7 +25,7 @@ struct RelaxationResult {
   Eigen::VectorXd u;        ///< displacement dofval
   Eigen::VectorXd f_z;      ///< normal force per contact node (>= 0)
   Eigen::MatrixX2d f_t;     ///< tangential substrate force per contact node
-  std::vector<char> state;  ///< per contact node: 'c' stuck, 's' slipping, 'o' open
+  std::vector<ContactState> state;  ///< per contact node
   int iterations = 0, factorizations = 0;
   int slipping = 0, open = 0;
   int unsettled = 0;        ///< nodes still flipping when the active-set loop gave up (0: settled)

@@ -1,0 +1,78 @@
+// The dense face method: S is the trailing block of the factor (SchurFactor),
+// cut to the face unknowns for each contact state, and the Newton matrix is
+// assembled and factorized by a single-precision dense LU (DenseLU). Cost per
+// refresh n_x^3, storage n_x^2 per step size: the method of small faces.
+#include <stdexcept>
+
+#include "dense_lapack.hpp"
+#include "face_system.hpp"
+#include "groove/solver/schur_factor.hpp"
+
+namespace groove::detail {
+namespace {
+
+class DenseFaceSystem : public FaceSystem {
+ public:
+  explicit DenseFaceSystem(const SchurFactor& factor) : factor_(factor) {}
+
+  void setContact(const FaceDofs& dofs) override {
+    // The face system for this contact state, cut out of the Schur complement.
+    const Eigen::MatrixXd& Sf = factor_.schur();
+    const int nx = dofs.unknowns(), nn = dofs.nodes();
+    S_ = Sf(dofs.xface, dofs.xface);
+    Gz_ = Eigen::MatrixXd::Zero(nn, nx);
+    for (int i = 0; i < nn; ++i)
+      if (!dofs.open(i)) Gz_.row(i) = Sf(dofs.zface[i], dofs.xface);
+    dropLinearization();
+  }
+  void applyS(const Eigen::VectorXd& x, Eigen::VectorXd& Sx) const override { symv(S_, x, Sx); }
+  void applyGz(const Eigen::VectorXd& x, Eigen::VectorXd& Gzx) const override { gemv(Gz_, x, Gzx); }
+  Eigen::VectorXd solve(const Eigen::VectorXd& r) const override { return lu_.solve(r); }
+
+ protected:
+  // Assembled straight into the LU's single-precision storage, in one pass over S.
+  void factorize(const FaceDofs& dofs, const FrictionLinearization& lin, double d) override {
+    const int nx = dofs.unknowns(), nn = dofs.nodes();
+    const auto& gz_row = dofs.gz_row;
+    const auto& tslot = dofs.tslot;
+    Eigen::MatrixXf& J = lu_.matrix();
+    J.resize(nx, nx);
+    for (int b = 0; b < nx; ++b) {
+      const double* Sb = S_.col(b).data();
+      const double* Gb = Gz_.col(b).data();
+      float* Jb = J.col(b).data();
+      for (int a = 0; a < nx; ++a) {
+        const int g = gz_row[a];
+        Jb[a] = float(g < 0 ? Sb[a] : Sb[a] - lin.w[a] * Gb[g]);
+      }
+    }
+    for (int i = 0; i < nn; ++i)
+      for (int k = 0; k < 2; ++k) {
+        const int a = tslot[2 * i + k];
+        if (a < 0) continue;
+        for (int l = 0; l < 2; ++l) {
+          const int b = tslot[2 * i + l];
+          if (b < 0) continue;
+          const int g = gz_row[a];
+          const double Jab = (g < 0 ? S_(a, b) : S_(a, b) - lin.w[a] * Gz_(g, b)) - d * lin.J[i](k, l);
+          J(a, b) = float(Jab);
+        }
+      }
+    lu_.factorize();
+  }
+
+ private:
+  const SchurFactor& factor_;
+  Eigen::MatrixXd S_;   // Schur complement on the face unknowns
+  Eigen::MatrixXd Gz_;  // per contact node: its u_z row of the Schur complement
+  DenseLU lu_;          // of S - w G_z - d J at the last linearization
+};
+
+}  // namespace
+
+std::unique_ptr<FaceSystem> makeFaceSystem(const std::string& method, const SchurFactor& factor) {
+  if (method == "dense") return std::make_unique<DenseFaceSystem>(factor);
+  throw std::invalid_argument("face-solver: unknown method '" + method + "'");
+}
+
+}  // namespace groove::detail

@@ -1,0 +1,61 @@
+#pragma once
+// FaceNewton (private to solver/src): the friction solve of one implicit stage on
+// the contact face, S x - d F(x) = g with f_z = f_z0 + G_z x / d (face_system.hpp),
+// by a semismooth chord Newton with a line search: the Newton matrix's
+// factorization is kept across iterations, stages and steps, and refreshed when
+// it stops paying (a failed line search, or a contraction too slow for the
+// iterations still to go). The law is piecewise linear, so with a fresh
+// factorization and the right branches one iteration is exact, and in sticking
+// phases one factorization serves many steps.
+#include <Eigen/Core>
+
+#include "face_system.hpp"
+#include "groove/solver/friction_law.hpp"
+#include "groove/solver/implicit_integrator.hpp"
+
+namespace groove::detail {
+
+/// Friction force on a node F(v) (-mu(|v|) f_z v/|v|, with the static branch made
+/// linear up to v_e) and dF/dv. The static branch's slope mu(v_e+) f_z / v_e meets
+/// the weakening branch at v_e, so the stage equations always have a root: the
+/// paper's law jumps down by (mu_S - mu_K) v_e / v_c = 4e-4 there, and a node whose
+/// balance falls in that gap has none (the Newton then fails at every step size).
+void nodeFriction(const FrictionLaw& law, double fz, const Eigen::Vector2d& v, Eigen::Vector2d& F,
+                  Eigen::Matrix2d& J);
+
+struct FaceNewtonOptions {
+  double tol;            ///< converged at a full step below tol (V + max|x|)
+  double refresh_ratio;  ///< refresh when the residual contracts by less (0: by cost)
+  double V;              ///< the driving speed, the velocity scale
+};
+
+class FaceNewton {
+ public:
+  FaceNewton(const FaceDofs& dofs, const FrictionLaw& law, FaceNewtonOptions opt, ImplicitStats& stats)
+      : dofs_(dofs), law_(law), opt_(opt), stats_(stats) {}
+
+  /// Solves for x from the guess in x; false when it does not converge (then
+  /// worst() is the unknown whose balance is worst, or -1).
+  bool solve(FaceSystem& sys, double d, const Eigen::VectorXd& g, const Eigen::VectorXd& fz0,
+             Eigen::VectorXd& x);
+  /// The normal forces at the last solution, clipped at 0 (open nodes: 0).
+  const Eigen::VectorXd& normalForces() const { return fz_; }
+  int worst() const { return worst_; }
+
+ private:
+  void normalForces(const FaceSystem& sys, double d, const Eigen::VectorXd& x);
+  double residual(const FaceSystem& sys, double d, const Eigen::VectorXd& x, Eigen::VectorXd& res,
+                  FrictionLinearization& lin);
+  bool slowChord(double ratio2, double togo, int n) const;
+
+  const FaceDofs& dofs_;
+  const FrictionLaw& law_;
+  FaceNewtonOptions opt_;
+  ImplicitStats& stats_;
+  const Eigen::VectorXd* g_ = nullptr;    // this stage's right-hand side
+  const Eigen::VectorXd* fz0_ = nullptr;  // and the normal forces at x = 0
+  Eigen::VectorXd fz_;
+  int worst_ = -1;
+};
+
+}  // namespace groove::detail
