@@ -141,7 +141,11 @@ void SimulateCommand::setup(CLI::App& cmd) {
             "stage corrections; the check of that choice)");
   r.add("integrator", "rungs", &implicit_.rungs,
         "implicit: step sizes on the ladder 2^(k/rungs) (one factorization per rung)");
-  r.add("integrator", "cache", &implicit_.cache, "implicit: factorizations kept in memory");
+  r.add("integrator", "cache", &implicit_.cache,
+        "implicit: factorizations kept in memory (fewer where --memory-limit needs it)");
+  r.add("integrator", "memory-limit", &implicit_.memory_limit_mb,
+        "implicit: memory the run may use; its factor cache is cut to fit, and a run that cannot "
+        "fit is refused before its first step (0: what the machine has available)", "MB");
   r.add("integrator", "dt", &explicit_.dt, "explicit: fixed time step (0: the stable step)", "time");
   r.add("integrator", "safety", &explicit_.safety, "fraction of the stable step, 0 < safety <= 1",
         "-");
@@ -369,6 +373,9 @@ void SimulateCommand::report(const RunResult& r) const {
                      {"stages", is.stages}, {"solves", is.solves},
                      {"seconds", {{"factor", is.t_factor}, {"lu", is.t_lu}, {"newton", is.t_newton},
                                   {"solve", is.t_solve}, {"step", is.t_step}}}};
+    j["memory"] = {{"estimate_mb", m.memory.estimateMB()}, {"peak_rss_mb", m.peak_rss_mb},
+                   {"limit_mb", m.memory.limit_mb}, {"factor_mb", m.memory.factor_mb},
+                   {"cache", m.memory.cache}};
     // What an accepted step costs (rejected tries included), in solves with a cached factor.
     if (is.solves > 0 && is.accepted > 0 && is.t_solve > 0)
       j["implicit"]["step_cost_solves"] = (is.t_step / is.accepted) / (is.t_solve / is.solves);

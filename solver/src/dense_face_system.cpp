@@ -75,4 +75,10 @@ std::unique_ptr<FaceSystem> makeFaceSystem(const std::string& method, const Schu
   throw std::invalid_argument("face-solver: unknown method '" + method + "'");
 }
 
+double faceSystemBytes(const std::string& method, const FaceDofs& dofs) {
+  if (method != "dense") throw std::invalid_argument("face-solver: unknown method '" + method + "'");
+  const double nx = dofs.unknowns(), nn = dofs.nodes();
+  return 8.0 * nx * nx + 8.0 * nn * nx + 4.0 * nx * nx + 4.0 * nx;  // S, G_z, the float LU, pivots
+}
+
 }  // namespace groove::detail

@@ -55,5 +55,7 @@ class FaceSystem {
 
 /// The face methods: `dense` (S read off the factor, an LU of the Newton matrix).
 std::unique_ptr<FaceSystem> makeFaceSystem(const std::string& method, const SchurFactor& factor);
+/// Bytes one face system of `method` holds for the contact state of `dofs`.
+double faceSystemBytes(const std::string& method, const FaceDofs& dofs);
 
 }  // namespace groove::detail

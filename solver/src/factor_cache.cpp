@@ -11,6 +11,38 @@ FactorCache::FactorCache(const fem::SparseMatrix& K, const fem::SparseMatrix& C,
                          const FaceDofs& dofs, const ImplicitOptions& opt, ImplicitStats& stats)
     : K_(K), C_(C), M_(M), dofs_(dofs), opt_(opt), stats_(stats) {}
 
+fem::SparseMatrix FactorCache::permuted(double d) const {
+  fem::SparseMatrix Md(M_.size(), M_.size());
+  Md.reserve(Eigen::VectorXi::Constant(M_.size(), 1));
+  for (int i = 0; i < M_.size(); ++i) Md.insert(i, i) = M_[i];
+  const fem::SparseMatrix A = Md + d * C_ + (d * d) * K_;
+  const auto& bulk = dofs_.bulk;
+  const auto& face = dofs_.face;
+  const int nb = int(bulk.size()), n = nb + int(face.size());
+  std::vector<int> tmap(M_.size(), -1);
+  for (int i = 0; i < nb; ++i) tmap[bulk[i]] = i;
+  for (std::size_t j = 0; j < face.size(); ++j) tmap[face[j]] = nb + int(j);
+  return submatrix(A, tmap, n, tmap, n);
+}
+
+void FactorCache::analyze(double d) {
+  const fem::SparseMatrix A = permuted(d);
+  nonzeros_ = long(A.nonZeros());
+  pattern_ = std::make_unique<SchurFactor>();
+  pattern_->analyzeOnly(A, int(dofs_.bulk.size()));
+}
+
+double FactorCache::entryBytes() const {
+  return pattern_->bytes(opt_.single_solves) + faceSystemBytes(opt_.face_solver, dofs_);
+}
+
+double FactorCache::transientBytes() const {
+  // While it runs: A, its permuted copy and lower triangle (12 bytes a nonzero
+  // each), and L_tt read out of the supernodes (nt^2 doubles) before S = L_tt L_tt^T.
+  const double nt = double(dofs_.face.size());
+  return 36.0 * double(nonzeros_) + 8.0 * nt * nt;
+}
+
 FactorCache::Entry& FactorCache::at(int rung, double d) {
   auto it = entries_.find(rung);
   Entry* e = nullptr;
@@ -24,21 +56,11 @@ FactorCache::Entry& FactorCache::at(int rung, double d) {
       entries_.erase(lru);
     }
     const double t0 = now();
+    if (!pattern_) analyze(d);
     auto ne = std::make_unique<Entry>();
-    fem::SparseMatrix Md(M_.size(), M_.size());
-    Md.reserve(Eigen::VectorXi::Constant(M_.size(), 1));
-    for (int i = 0; i < M_.size(); ++i) Md.insert(i, i) = M_[i];
-    const fem::SparseMatrix A = Md + d * C_ + (d * d) * K_;
-    const auto& bulk = dofs_.bulk;
-    const auto& face = dofs_.face;
-    const int nb = int(bulk.size()), n = nb + int(face.size());
-    std::vector<int> tmap(M_.size(), -1);
-    for (int i = 0; i < nb; ++i) tmap[bulk[i]] = i;
-    for (std::size_t j = 0; j < face.size(); ++j) tmap[face[j]] = nb + int(j);
     ne->schur.setSinglePrecision(opt_.single_solves);
-    // Every d gives the same pattern: a cached factor's ordering and analysis serve.
-    const SchurFactor* like = entries_.empty() ? nullptr : &entries_.begin()->second->schur;
-    if (!ne->schur.compute(submatrix(A, tmap, n, tmap, n), nb, like))
+    // Every d gives the same pattern: the analysis serves every factorization.
+    if (!ne->schur.compute(permuted(d), int(dofs_.bulk.size()), pattern_.get()))
       throw std::runtime_error("implicit: the iteration matrix is not positive definite");
     ne->face = makeFaceSystem(opt_.face_solver, ne->schur);
     ++stats_.factorizations;

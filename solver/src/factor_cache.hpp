@@ -33,6 +33,13 @@ class FactorCache {
   /// The factorization of A(d) for ladder rung `rung` (made if missing), its face
   /// system cut for the contact state of the FaceDofs.
   Entry& at(int rung, double d);
+  /// The ordering and symbolic analysis of A (every d has the same pattern), shared
+  /// by every factorization; before the first, so that its sizes are known early.
+  void analyze(double d);
+  /// Bytes one cached factorization holds with its face system, and the most a
+  /// factorization needs besides while it runs (after analyze()).
+  double entryBytes() const;
+  double transientBytes() const;
   /// Every face system refactorizes its Newton matrix at its next use.
   void dropLinearizations();
   void clear() { entries_.clear(); }
@@ -47,6 +54,9 @@ class FactorCache {
   const FaceDofs& dofs_;
   const ImplicitOptions& opt_;
   ImplicitStats& stats_;
+  fem::SparseMatrix permuted(double d) const;  // A(d) over [bulk, face]
+  std::unique_ptr<SchurFactor> pattern_;            // the symbolic analysis
+  long nonzeros_ = 0;                               // of A
   std::map<int, std::unique_ptr<Entry>> entries_;  // by rung
   long clock_ = 0;
 };

@@ -24,6 +24,7 @@ void ImplicitOptions::validate() const {
   require("rungs", rungs >= 1 && rungs <= 16, "must be in [1, 16]");
   require("refresh-ratio", refresh_ratio, halfOpen(0.0, 1.0));
   require("newton-tol", newton_tol, halfOpen(0.0, 1.0));
+  require("memory-limit", memory_limit_mb, nonNegative());
 }
 
 
@@ -47,6 +48,8 @@ ImplicitIntegrator::ImplicitIntegrator(const BlockModel& block, const Relaxation
   dofs_ = std::make_unique<detail::FaceDofs>(block);
   dofs_->classify(gap_);
   cache_ = std::make_unique<detail::FactorCache>(K_, C_, M_, *dofs_, opt_, stats_);
+  h_ = h_ref_ = opt_.dt_initial;
+  planMemory();
   newton_ = std::make_unique<detail::FaceNewton>(
       *dofs_, block.law(), detail::FaceNewtonOptions{opt_.newton_tol, opt_.refresh_ratio, block.loading().V},
       stats_);
@@ -59,7 +62,6 @@ ImplicitIntegrator::ImplicitIntegrator(const BlockModel& block, const Relaxation
   Cv_ = v_;
   fz_ = relaxed.f_z;
   ft_ = relaxed.f_t;
-  h_ = h_ref_ = opt_.dt_initial;
   FT_ = relaxed.plate_force / block.reportFactor();
   e_.elastic = block.elasticEnergy(q_);
   e_.initial = e_.elastic;

@@ -10,6 +10,7 @@
 
 #include "groove/geometry/parameter.hpp"
 #include "groove/solver/checkpoint.hpp"
+#include "groove/solver/memory.hpp"
 #include "groove/solver/relaxation.hpp"
 #include "groove/solver/run_scheduler.hpp"
 
@@ -77,8 +78,9 @@ class MeshRun {
     r.energies = in->energies();
     if (spec_.integrator == IntegratorKind::Implicit) {
       r.implicit_stats = static_cast<const ImplicitIntegrator&>(*in).stats();
-      warnThrashingCache(r.implicit_stats);
+      warnThrashingCache(r.implicit_stats, r.memory.cache);
     }
+    r.peak_rss_mb = peakResidentMB();
     return r;
   }
 
@@ -102,14 +104,22 @@ class MeshRun {
     }
     say(format("implicit TR-BDF2, tol %.2g, first dt %.3g", spec_.implicit_options.tol,
                spec_.implicit_options.dt_initial));
-    return std::make_unique<ImplicitIntegrator>(block, r.relaxed, spec_.implicit_options);
+    auto im = std::make_unique<ImplicitIntegrator>(block, r.relaxed, spec_.implicit_options);
+    const MemoryPlan& p = im->memoryPlan();
+    r.memory = p;
+    say(format("memory: about %.0f MB (%.0f MB now, %d cached factorizations of %.0f MB); limit %.0f MB",
+               p.estimateMB(), p.base_mb, p.cache, p.factor_mb, p.limit_mb));
+    if (p.cache < p.cache_asked)
+      warn(format("the factor cache is cut from %d to %d factorizations to fit %.0f MB (--memory-limit, or "
+                  "what the machine has free); the run refactorizes more often",
+                  p.cache_asked, p.cache, p.limit_mb));
+    return im;
   }
 
   // A cache smaller than the step-size rungs a run visits refactorizes all the time
   // (measured: graded H/32 with --cache 16, 2,036 factorizations in 4,800 steps,
   // 90% of the run); a run normally needs a few dozen.
-  void warnThrashingCache(const ImplicitStats& is) const {
-    const int cache = spec_.implicit_options.cache;
+  void warnThrashingCache(const ImplicitStats& is, int cache) const {
     if (is.factorizations > 4L * cache && is.factorizations * 20L > is.accepted)
       warn(format("%ld factorizations in %ld steps: the factor cache (--cache %d) is smaller than the "
                   "step sizes this run visits; a larger one would be faster (each cached factor holds "

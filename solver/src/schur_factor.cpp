@@ -87,6 +87,26 @@ void SchurFactor::analyze(Eigen::SparseMatrix<double>& lower, int nb) {
   m.perm.assign(P, P + n_);
 }
 
+void SchurFactor::analyzeOnly(const Eigen::SparseMatrix<double>& A, int nb) {
+  n_ = int(A.rows());
+  nb_ = nb;
+  Impl& m = *impl_;
+  if (m.L) cholmod_free_factor(&m.L, &m.c);
+  Eigen::SparseMatrix<double> lower = A.triangularView<Eigen::Lower>();
+  lower.makeCompressed();
+  analyze(lower, nb);  // supernodal: the sizes of every supernode, no values yet
+  if (!m.L->is_super) throw std::runtime_error("CHOLMOD: no supernodal symbolic factor");
+}
+
+double SchurFactor::bytes(bool single) const {
+  const Impl& m = *impl_;
+  if (!m.L || !m.L->is_super) return 0;
+  const double values = double(m.L->xsize);
+  const double ints = double(m.L->ssize) + 3.0 * double(m.L->nsuper + 1) + 3.0 * double(m.L->n);
+  const double nt = double(n_ - nb_);
+  return values * (single ? 12.0 : 8.0) + 4.0 * ints + 8.0 * nt * nt;
+}
+
 bool SchurFactor::compute(const Eigen::SparseMatrix<double>& A, int nb, const SchurFactor* like) {
   n_ = int(A.rows());
   nb_ = nb;

@@ -106,6 +106,22 @@ TEST_F(Cli, TheStartRampReachesTheImplicitIntegrator) {
   EXPECT_GT(b.back(), 2.0 * a.back()) << a.back() << " vs " << b.back();
 }
 
+// A run that cannot fit its memory limit is refused after its mesh and relaxation,
+// before any factorization: exit 2, the estimate and --memory-limit named, no file
+// written; the same run under no limit reports its plan in the JSON.
+TEST_F(Cli, TheMemoryGuardRefusesARunThatCannotFitBeforeItsFirstStep) {
+  Result r = run("simulate --phi 0 --dx 0.25 --cycles 1 --memory-limit 1 --out a.h5 --checkpoint a.ckpt");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("parameter 'memory-limit': this run needs at least"), std::string::npos) << r.err;
+  EXPECT_EQ(files(), 0u);
+  r = run("simulate --phi 0 --dx 0.25 --max-steps 50 --json --out b.h5");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto m = nlohmann::json::parse(r.out)["memory"];
+  EXPECT_GT(m["estimate_mb"].get<double>(), 0);
+  EXPECT_GT(m["peak_rss_mb"].get<double>(), 0);
+  EXPECT_EQ(m["cache"].get<int>(), 48);
+}
+
 TEST_F(Cli, SimulateWritesTheRunFile) {
   const Result r = run("theory --simulate --cycles 2 --phi 0 --out run.h5 --json");
   ASSERT_EQ(r.status, 0) << r.err;

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "groove/geometry/generator.hpp"
+#include "groove/geometry/parameter.hpp"
 #include "groove/solver/explicit_integrator.hpp"
 #include "groove/solver/implicit_integrator.hpp"
 #include "groove/solver/relaxation.hpp"
@@ -237,4 +238,33 @@ TEST(ImplicitIntegrator, SinglePrecisionSolvesAgreeWithDoubleOnACoarseCycle) {
   }
   EXPECT_NEAR(peak[1], peak[0], 1e-4 * peak[0]);
   EXPECT_NEAR(U[1], U[0], 1e-4 * U[0]);
+}
+
+// The memory plan: under a limit the factor cache is cut to the largest number of
+// factorizations that fits (one more would not), and a limit that does not hold two
+// is refused before any factorization, naming --memory-limit.
+TEST(ImplicitIntegrator, TheMemoryPlanCutsTheCacheToFitAndRefusesBelowTwoFactorizations) {
+  const CoarseCycle c;
+  const MemoryPlan free = ImplicitIntegrator(c.block, c.relaxed, ImplicitOptions{}).memoryPlan();
+  EXPECT_EQ(free.cache, ImplicitOptions{}.cache);
+  ASSERT_GT(free.factor_mb, 0);
+  ImplicitOptions io;
+  io.memory_limit_mb = free.base_mb + free.transient_mb + 10.5 * free.factor_mb;
+  ImplicitIntegrator cut(c.block, c.relaxed, io);
+  const MemoryPlan& p = cut.memoryPlan();
+  EXPECT_LT(p.cache, p.cache_asked);
+  EXPECT_GE(p.cache, 2);
+  EXPECT_LE(p.estimateMB(), io.memory_limit_mb);
+  EXPECT_GT(p.estimateMB() + p.factor_mb, io.memory_limit_mb);
+  StickSlipAnalysis a(c.analysis);
+  const SimulationResult res = runStickSlip(c.block, cut, c.run, a, nullptr);
+  ASSERT_EQ(a.cycles(), 1) << res.stop_reason;  // a cut cache still runs
+  io.memory_limit_mb = p.base_mb + p.transient_mb + 1.5 * p.factor_mb;
+  try {
+    ImplicitIntegrator refused(c.block, c.relaxed, io);
+    FAIL() << "a limit below two factorizations was accepted";
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.parameter(), "memory-limit");
+    EXPECT_NE(std::string(e.what()).find("MB"), std::string::npos) << e.what();
+  }
 }

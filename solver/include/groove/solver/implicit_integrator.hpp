@@ -55,7 +55,21 @@ struct ImplicitOptions {
   /// stage solves for a correction to its guess, so they lose nothing measurable).
   bool single_solves = true;
   std::string face_solver = "dense";  ///< the contact-face method (face_system.hpp)
+  double memory_limit_mb = 0;  ///< what the run may hold; 0: what the machine has available
   void validate() const;
+};
+
+/// What the implicit integrator will hold, planned before its first step from the
+/// symbolic analysis of its factorization: the factor cache is cut to fit the
+/// limit, and a run that cannot fit two factorizations is refused.
+struct MemoryPlan {
+  double base_mb = 0;       ///< the process when the integrator starts (mesh, model, vectors)
+  double factor_mb = 0;     ///< one cached factorization with its face system
+  double transient_mb = 0;  ///< what a factorization needs while it runs
+  double limit_mb = 0;      ///< --memory-limit, or the process plus what is available
+  int cache = 0;            ///< factorizations it keeps: the option's, or fewer to fit
+  int cache_asked = 0;      ///< the option's
+  double estimateMB() const { return base_mb + cache * factor_mb + transient_mb; }
 };
 
 struct ImplicitStats {
@@ -86,6 +100,7 @@ class ImplicitIntegrator : public Integrator {
   const Eigen::VectorXd& contactNormalForce() const override { return fz_; }
   const Eigen::MatrixX2d& contactFriction() const override { return ft_; }
   const ImplicitStats& stats() const { return stats_; }
+  const MemoryPlan& memoryPlan() const { return memory_; }
   void save(StateArchive& a) const override;
   /// The cached factorizations are rebuilt (the same rungs), their LUs dropped.
   void load(const StateArchive& a) override;
@@ -114,6 +129,7 @@ class ImplicitIntegrator : public Integrator {
   std::vector<int> switchContacts();
   double accountEnergies(double h, const Stage& s1);  // returns F_T at the step's end
   std::string stepSizeFailure(bool newton_failed) const;
+  void planMemory();  // memory_, and opt_.cache cut to fit; throws ParameterError
 
   const BlockModel& block_;
   ImplicitOptions opt_;
@@ -136,6 +152,7 @@ class ImplicitIntegrator : public Integrator {
   Energies e_;
   double visc_power_ = 0, fric_power_ = 0;  // v C v and friction power at t_n (v = 0 at start)
   ImplicitStats stats_;
+  MemoryPlan memory_;
   std::string diagnosis_;
   int worst_dof_ = -1;  // where the last rejected step was worst, for the diagnosis
 };

@@ -29,6 +29,12 @@ class SchurFactor {
   /// With `like` (a factor of a matrix of the same pattern and nb), its ordering
   /// and symbolic analysis are reused: only the numeric factorization runs.
   bool compute(const Eigen::SparseMatrix<double>& A, int nb, const SchurFactor* like = nullptr);
+  /// The ordering and symbolic analysis only (no values): a `like` for compute(),
+  /// and the sizes a factorization will have (bytes()).
+  void analyzeOnly(const Eigen::SparseMatrix<double>& A, int nb);
+  /// Bytes a numeric factorization of this pattern holds: the supernodal values
+  /// (and their single-precision copy), its integer structure, the dense S.
+  double bytes(bool single) const;
 
   const Eigen::MatrixXd& schur() const { return S_; }    ///< nt x nt
 
