@@ -1,0 +1,97 @@
+// Benchmark: what ordering the contact face last costs on the z-graded family
+// (--uniform-y: the whole face at dx, cells growing in z only), flat block, half
+// model, on the iteration matrix of a typical sticking step. Side by side on the
+// same A: CHOLMOD supernodal LL^T of the bulk block A_bb alone (its own AMD/METIS
+// ordering: what a face method that applies S through bulk solves would hold), and
+// SchurFactor's factorization of [bulk, face] with the face last (what the dense
+// face method holds, S included). Factor memory from the factors' sizes; one
+// factorization each (seconds), solves the median of 3.
+//   ./build/bench/face_fill_benchmark [H/dx ...]
+#include <Eigen/CholmodSupport>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <vector>
+
+#include "groove/geometry/generator.hpp"
+#include "groove/solver/block.hpp"
+#include "groove/solver/schur_factor.hpp"
+#include "iteration_matrix.hpp"
+
+using namespace groove;
+using SpMat = Eigen::SparseMatrix<double>;
+
+namespace {
+double seconds(const std::function<void()>& f, int reps) {
+  std::vector<double> t;
+  for (int r = 0; r < reps; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+SpMat sub(const SpMat& A, const std::vector<int>& map, int n) {
+  std::vector<Eigen::Triplet<double>> t;
+  for (int c = 0; c < A.outerSize(); ++c) {
+    if (map[c] < 0) continue;
+    for (SpMat::InnerIterator it(A, c); it; ++it)
+      if (map[it.row()] >= 0) t.emplace_back(map[it.row()], map[c], it.value());
+  }
+  SpMat B(n, n);
+  B.setFromTriplets(t.begin(), t.end());
+  return B;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<int> divs;
+  for (int i = 1; i < argc; ++i) divs.push_back(std::atoi(argv[i]));
+  if (divs.empty()) divs = {12, 16, 24};
+  std::printf("z-graded flat block (grading 1.2 up to H/4), half model; MiB of factor values\n");
+  std::printf("%5s %7s %7s %6s | %-30s | %-36s\n", "H/dx", "nodes", "n_b", "n_t",
+              "A_bb alone: factor s  MiB  solve s", "face last: factor s  MiB  (S MiB)  solve s");
+  for (int div : divs) {
+    GrooveDesign g;
+    g.phi = 0;
+    MeshOptions mo;
+    mo.dx = 1.0 / div;
+    mo.half = true;
+    mo.grading = 1.2;
+    mo.dx_max = 0.25;
+    mo.uniform_y = true;
+    const BlockModel b(generateMesh(g, mo), g, Material{}, Friction{}, Loading{});
+    const int n = b.numDofs();
+    const SpMat A = iterationMatrix(b);
+    // bulk: free dofs off the face; face: the contact nodes' free dofs, last
+    std::vector<char> face(n, 0);
+    for (int node : b.contact().nodes)
+      for (int k = 0; k < 3; ++k) face[3 * node + k] = 1;
+    std::vector<int> bmap(n, -1), tmap(n, -1);
+    int nb = 0, nt = 0;
+    for (int i = 0; i < n; ++i)
+      if (b.constraintMask()[i] == DofConstraint::Free && !face[i]) bmap[i] = tmap[i] = nb++;
+    for (int i = 0; i < n; ++i)
+      if (b.constraintMask()[i] == DofConstraint::Free && face[i]) tmap[i] = nb + nt++;
+    const SpMat Abb = sub(A, bmap, nb), Aall = sub(A, tmap, nb + nt);
+    const Eigen::VectorXd r = Eigen::VectorXd::Random(nb);
+
+    Eigen::CholmodSupernodalLLT<SpMat> chol;
+    const double t_chol = seconds([&] { chol.compute(Abb); }, 1);
+    const double m_chol = chol.cholmod().lnz * 8.0 / (1 << 20);
+    const double s_chol = seconds([&] { Eigen::VectorXd x = chol.solve(r); }, 3);
+
+    detail::SchurFactor sf;
+    const double t_sf = seconds([&] { sf.compute(Aall, nb); }, 1);
+    const double m_sf = sf.factorNonZeros() * 8.0 / (1 << 20);
+    const double m_s = double(nt) * nt * 8.0 / (1 << 20);
+    const double s_sf = seconds([&] { Eigen::VectorXd x = sf.solveLeading(r); }, 3);
+    std::printf("%5d %7d %7d %6d | %9.2f %8.1f %9.4f   | %9.2f %8.1f %8.1f %9.4f\n", div,
+                int(b.mesh().numNodes()), nb, nt, t_chol, m_chol, s_chol, t_sf, m_sf, m_s, s_sf);
+    std::fflush(stdout);
+  }
+}
