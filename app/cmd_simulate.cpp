@@ -143,6 +143,9 @@ void SimulateCommand::setup(CLI::App& cmd) {
         "implicit: step sizes on the ladder 2^(k/rungs) (one factorization per rung)");
   r.add("integrator", "cache", &implicit_.cache,
         "implicit: factorizations kept in memory (fewer where --memory-limit needs it)");
+  r.add("integrator", "face-solver", &implicit_.face_solver,
+        "implicit: the contact-face method: dense (chord Newton on a dense LU) or krylov (Newton "
+        "with GMRES, the dense LU its preconditioner)");
   r.add("integrator", "memory-limit", &implicit_.memory_limit_mb,
         "implicit: memory the run may use; its factor cache is cut to fit, and a run that cannot "
         "fit is refused before its first step (0: what the machine has available)", "MB");
@@ -371,6 +374,7 @@ void SimulateCommand::report(const RunResult& r) const {
                      {"factorizations", is.factorizations}, {"lu", is.lu},
                      {"contact_switches", is.contact_switches},
                      {"stages", is.stages}, {"solves", is.solves},
+                     {"face_solver", implicit_.face_solver}, {"krylov_iterations", is.krylov_iterations},
                      {"seconds", {{"factor", is.t_factor}, {"lu", is.t_lu}, {"newton", is.t_newton},
                                   {"solve", is.t_solve}, {"step", is.t_step}}}};
     j["memory"] = {{"estimate_mb", m.memory.estimateMB()}, {"peak_rss_mb", m.peak_rss_mb},

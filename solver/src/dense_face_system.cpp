@@ -71,12 +71,13 @@ class DenseFaceSystem : public FaceSystem {
 }  // namespace
 
 std::unique_ptr<FaceSystem> makeFaceSystem(const std::string& method, const SchurFactor& factor) {
-  if (method == "dense") return std::make_unique<DenseFaceSystem>(factor);
+  // krylov: the same storage; its Newton steps differ (face_newton.hpp).
+  if (method == "dense" || method == "krylov") return std::make_unique<DenseFaceSystem>(factor);
   throw std::invalid_argument("face-solver: unknown method '" + method + "'");
 }
 
 double faceSystemBytes(const std::string& method, const FaceDofs& dofs) {
-  if (method != "dense") throw std::invalid_argument("face-solver: unknown method '" + method + "'");
+  if (method != "dense" && method != "krylov") throw std::invalid_argument("face-solver: unknown method '" + method + "'");
   const double nx = dofs.unknowns(), nn = dofs.nodes();
   return 8.0 * nx * nx + 8.0 * nn * nx + 4.0 * nx * nx + 4.0 * nx;  // S, G_z, the float LU, pivots
 }

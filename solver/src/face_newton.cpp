@@ -1,7 +1,9 @@
 #include "face_newton.hpp"
 
+#include <algorithm>
 #include <cmath>
 
+#include "gmres.hpp"
 #include "wall_clock.hpp"
 
 namespace groove::detail {
@@ -73,6 +75,39 @@ bool FaceNewton::slowChord(double ratio2, double togo, int n) const {
   return std::log(togo) / -std::log(rho) > std::max(2.0, n / 30.0);
 }
 
+// The Newton step J dx = -res with the exact Jacobian at the iterate, J = S - w G_z
+// - d blockdiag(dF_i/dv_i) from its linearization, by GMRES preconditioned with the
+// last factorization; false when GMRES does not converge (a new one is due).
+bool FaceNewton::krylovStep(const FaceSystem& sys, double d, const FrictionLinearization& lin,
+                            const Eigen::VectorXd& res, Eigen::VectorXd& dx) {
+  const auto& tslot = dofs_.tslot;
+  const auto& gz_row = dofs_.gz_row;
+  const int nn = dofs_.nodes();
+  Eigen::VectorXd Gv;
+  auto jacobian = [&](const Eigen::VectorXd& v) {
+    Eigen::VectorXd Jv;
+    sys.applyS(v, Jv);
+    sys.applyGz(v, Gv);
+    for (Eigen::Index a = 0; a < v.size(); ++a)
+      if (gz_row[a] >= 0) Jv[a] -= lin.w[a] * Gv[gz_row[a]];
+    for (int i = 0; i < nn; ++i)
+      for (int k = 0; k < 2; ++k) {
+        const int a = tslot[2 * i + k];
+        if (a < 0) continue;
+        for (int l = 0; l < 2; ++l) {
+          const int b = tslot[2 * i + l];
+          if (b >= 0) Jv[a] -= d * lin.J[i](k, l) * v[b];
+        }
+      }
+    return Jv;
+  };
+  auto precondition = [&](const Eigen::VectorXd& v) { return sys.solve(v); };
+  const int iterations = std::clamp(int(res.size()) / 30, 20, 400);
+  const GmresResult r = gmres(jacobian, precondition, -res, dx, opt_.krylov_rtol, iterations);
+  stats_.krylov_iterations += r.iterations;
+  return r.converged && dx.allFinite();
+}
+
 bool FaceNewton::solve(FaceSystem& sys, double d, const Eigen::VectorXd& g, const Eigen::VectorXd& fz0,
                        Eigen::VectorXd& x) {
   g_ = &g;
@@ -94,7 +129,14 @@ bool FaceNewton::solve(FaceSystem& sys, double d, const Eigen::VectorXd& g, cons
       fresh = true;
       ++stats_.lu;
     }
-    const Eigen::VectorXd dx = -sys.solve(res);
+    Eigen::VectorXd dx;
+    if (!opt_.krylov) {
+      dx = -sys.solve(res);
+    } else if (!krylovStep(sys, d, lin, res, dx)) {
+      if (fresh) return false;  // even a fresh preconditioner does not do
+      sys.dropLinearization();
+      continue;
+    }
     if (!dx.allFinite()) return false;
     double step = 1.0, merit_trial = 0;
     bool descent = false;
@@ -111,7 +153,8 @@ bool FaceNewton::solve(FaceSystem& sys, double d, const Eigen::VectorXd& g, cons
     }
     const double scale = opt_.V + x.cwiseAbs().maxCoeff(), dxmax = dx.cwiseAbs().maxCoeff();
     converged = (step == 1.0 && dxmax <= opt_.tol * scale) || merit_trial == 0.0;
-    if (!converged && slowChord(merit_trial / merit, dxmax / (opt_.tol * scale), nx)) sys.dropLinearization();
+    if (!converged && !opt_.krylov && slowChord(merit_trial / merit, dxmax / (opt_.tol * scale), nx))
+      sys.dropLinearization();
     x.swap(x_trial);
     res.swap(res_trial);
     std::swap(lin, lin_trial);
@@ -129,7 +172,16 @@ bool FaceNewton::solve(FaceSystem& sys, double d, const Eigen::VectorXd& g, cons
   }
   normalForces(sys, d, x);
   fz_ = fz_.cwiseMax(0.0);
+  if (opt_.krylov) lin_ = std::move(lin);
   return true;
+}
+
+Eigen::VectorXd FaceNewton::applyInverse(const FaceSystem& sys, double d, const Eigen::VectorXd& r) {
+  if (opt_.krylov) {
+    Eigen::VectorXd x;
+    if (krylovStep(sys, d, lin_, -r, x)) return x;
+  }
+  return sys.solve(r);
 }
 
 }  // namespace groove::detail

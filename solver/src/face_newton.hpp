@@ -25,8 +25,15 @@ void nodeFriction(const FrictionLaw& law, double fz, const Eigen::Vector2d& v, E
 
 struct FaceNewtonOptions {
   double tol;            ///< converged at a full step below tol (V + max|x|)
-  double refresh_ratio;  ///< refresh when the residual contracts by less (0: by cost)
+  double refresh_ratio;  ///< chord: refresh when the residual contracts by less (0: by cost)
   double V;              ///< the driving speed, the velocity scale
+  /// false: chord steps with the last factorization. true: Newton steps with the
+  /// exact Jacobian by GMRES, the last factorization its preconditioner, refreshed
+  /// only when GMRES does not reach krylov_rtol within about as many iterations as
+  /// a refresh costs: n / 30, at least 20 (measured at n = 1170: a refresh, blocked
+  /// and in float, costs 36 iterations, which are matrix-vector products).
+  bool krylov = false;
+  double krylov_rtol = 1e-4;
 };
 
 class FaceNewton {
@@ -38,6 +45,9 @@ class FaceNewton {
   /// worst() is the unknown whose balance is worst, or -1).
   bool solve(FaceSystem& sys, double d, const Eigen::VectorXd& g, const Eigen::VectorXd& fz0,
              Eigen::VectorXd& x);
+  /// (Newton matrix)^-1 r at the last solution, for the step's error filter: the last
+  /// factorization (chord), or GMRES on the exact Jacobian there (krylov).
+  Eigen::VectorXd applyInverse(const FaceSystem& sys, double d, const Eigen::VectorXd& r);
   /// The normal forces at the last solution, clipped at 0 (open nodes: 0).
   const Eigen::VectorXd& normalForces() const { return fz_; }
   int worst() const { return worst_; }
@@ -47,6 +57,8 @@ class FaceNewton {
   double residual(const FaceSystem& sys, double d, const Eigen::VectorXd& x, Eigen::VectorXd& res,
                   FrictionLinearization& lin);
   bool slowChord(double ratio2, double togo, int n) const;
+  bool krylovStep(const FaceSystem& sys, double d, const FrictionLinearization& lin,
+                  const Eigen::VectorXd& res, Eigen::VectorXd& dx);
 
   const FaceDofs& dofs_;
   const FrictionLaw& law_;
@@ -55,6 +67,7 @@ class FaceNewton {
   const Eigen::VectorXd* g_ = nullptr;    // this stage's right-hand side
   const Eigen::VectorXd* fz0_ = nullptr;  // and the normal forces at x = 0
   Eigen::VectorXd fz_;
+  FrictionLinearization lin_;  // at the last solution
   int worst_ = -1;
 };
 

@@ -25,6 +25,7 @@ void ImplicitOptions::validate() const {
   require("refresh-ratio", refresh_ratio, halfOpen(0.0, 1.0));
   require("newton-tol", newton_tol, halfOpen(0.0, 1.0));
   require("memory-limit", memory_limit_mb, nonNegative());
+  require("face-solver", face_solver == "dense" || face_solver == "krylov", "must be dense or krylov");
 }
 
 
@@ -51,7 +52,8 @@ ImplicitIntegrator::ImplicitIntegrator(const BlockModel& block, const Relaxation
   h_ = h_ref_ = opt_.dt_initial;
   planMemory();
   newton_ = std::make_unique<detail::FaceNewton>(
-      *dofs_, block.law(), detail::FaceNewtonOptions{opt_.newton_tol, opt_.refresh_ratio, block.loading().V},
+      *dofs_, block.law(),
+      detail::FaceNewtonOptions{opt_.newton_tol, opt_.refresh_ratio, block.loading().V, opt_.face_solver == "krylov"},
       stats_);
   const int ndof = block.numDofs();
   q_ = relaxed.u;
@@ -202,7 +204,7 @@ double ImplicitIntegrator::errorNorm(double h, double d, const Stage& sg, const 
   ++stats_.solves;
   Eigen::VectorXd gx(nx);
   for (int a = 0; a < nx; ++a) gx[a] = gt[xface[a]];
-  const Eigen::VectorXd ex = F.face->solve(gx);
+  const Eigen::VectorXd ex = newton_->applyInverse(*F.face, d, gx);
   Eigen::VectorXd et = Eigen::VectorXd::Zero(nt);
   for (int a = 0; a < nx; ++a) et[xface[a]] = ex[a];
   ts0 = now();

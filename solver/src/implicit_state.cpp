@@ -42,6 +42,7 @@ void ImplicitIntegrator::save(StateArchive& ar) const {
   ar.put("implicit.stats.contact_switches", (long long)stats_.contact_switches);
   ar.put("implicit.stats.stages", (long long)stats_.stages);
   ar.put("implicit.stats.solves", (long long)stats_.solves);
+  ar.put("implicit.stats.krylov_iterations", (long long)stats_.krylov_iterations);
   // The cached factorizations (which rungs, and their last use): the resumed run
   // evicts the same ones as the run that went on.
   std::vector<double> rungs, used;
@@ -86,6 +87,7 @@ void ImplicitIntegrator::load(const StateArchive& ar) {
   stats_.contact_switches = ar.integer("implicit.stats.contact_switches");
   stats_.stages = ar.integer("implicit.stats.stages");
   stats_.solves = ar.integer("implicit.stats.solves");
+  stats_.krylov_iterations = ar.integer("implicit.stats.krylov_iterations");
   dofs_->classify(gap_);
   cache_->clear();
   const auto& rungs = ar.array("implicit.cache.rungs");

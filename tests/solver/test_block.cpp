@@ -268,3 +268,30 @@ TEST(ImplicitIntegrator, TheMemoryPlanCutsTheCacheToFitAndRefusesBelowTwoFactori
     EXPECT_NE(std::string(e.what()).find("MB"), std::string::npos) << e.what();
   }
 }
+
+// The krylov face method (Newton steps by GMRES on the exact face Jacobian, the dense
+// LU its preconditioner) against the dense one (chord steps on the LU) on the coarse
+// cycle: the same model solved to the same Newton tolerance, so the first bulk slip's
+// peak and its U agree far inside the local-error tolerance, and the krylov method
+// refreshes its LU less often.
+TEST(ImplicitIntegrator, TheKrylovFaceMethodAgreesWithTheDenseOne) {
+  const CoarseCycle c;
+  double peak[2], U[2];
+  long lu[2];
+  for (int krylov = 0; krylov < 2; ++krylov) {
+    ImplicitOptions io;
+    io.face_solver = krylov ? "krylov" : "dense";
+    ImplicitIntegrator im(c.block, c.relaxed, io);
+    StickSlipAnalysis a(c.analysis);
+    const SimulationResult res = runStickSlip(c.block, im, c.run, a, nullptr);
+    ASSERT_EQ(a.cycles(), 1) << io.face_solver << ": " << res.stop_reason;
+    peak[krylov] = a.events()[0].mu_peak;
+    U[krylov] = a.events()[0].U;
+    lu[krylov] = im.stats().lu;
+    EXPECT_EQ(im.stats().krylov_iterations > 0, krylov == 1);
+    EXPECT_LT(im.energies().relativeResidual(), 0.01);
+  }
+  EXPECT_NEAR(peak[1], peak[0], 1e-3 * peak[0]);
+  EXPECT_NEAR(U[1], U[0], 1e-3 * U[0]);
+  EXPECT_LT(lu[1], lu[0]);
+}

@@ -54,7 +54,10 @@ struct ImplicitOptions {
   /// The sparse triangular solves with a single-precision copy of the factor (each
   /// stage solves for a correction to its guess, so they lose nothing measurable).
   bool single_solves = true;
-  std::string face_solver = "dense";  ///< the contact-face method (face_system.hpp)
+  /// The contact-face method: dense (chord Newton on a dense LU, refreshed when it
+  /// stops paying) or krylov (Newton with GMRES on the exact Jacobian, the dense LU
+  /// its preconditioner, refreshed when GMRES stalls).
+  std::string face_solver = "dense";
   double memory_limit_mb = 0;  ///< what the run may hold; 0: what the machine has available
   void validate() const;
 };
@@ -75,6 +78,7 @@ struct MemoryPlan {
 struct ImplicitStats {
   long accepted = 0, rejected = 0, newton_iterations = 0, factorizations = 0, lu = 0;
   long contact_switches = 0, stages = 0;
+  long krylov_iterations = 0;  ///< GMRES iterations of the krylov face method
   long solves = 0;  ///< forward + back solve pairs with a cached factor (stages, error estimates)
   double t_factor = 0, t_lu = 0, t_newton = 0;  ///< wall seconds by phase (t_newton includes t_lu)
   double t_solve = 0;  ///< wall seconds in the solves
