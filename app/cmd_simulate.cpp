@@ -144,11 +144,11 @@ void SimulateCommand::setup(CLI::App& cmd) {
   r.add("integrator", "cache", &implicit_.cache,
         "implicit: factorizations kept in memory (fewer where --memory-limit needs it)");
   r.add("integrator", "face-solver", &implicit_.face_solver,
-        "implicit: the contact-face method: dense (chord Newton on a dense LU) or krylov (Newton "
-        "with GMRES, the dense LU its preconditioner)");
+        "implicit: the contact-face method: dense (chord Newton on a dense LU), krylov (Newton "
+        "with GMRES, the dense LU its preconditioner), or auto (krylov from 1000 face unknowns on)");
   r.add("integrator", "memory-limit", &implicit_.memory_limit_mb,
         "implicit: memory the run may use; its factor cache is cut to fit, and a run that cannot "
-        "fit is refused before its first step (0: what the machine has available)", "MB");
+        "fit is refused before its first step (0: 85% of what the machine has free)", "MB");
   r.add("integrator", "dt", &explicit_.dt, "explicit: fixed time step (0: the stable step)", "time");
   r.add("integrator", "safety", &explicit_.safety, "fraction of the stable step, 0 < safety <= 1",
         "-");
@@ -374,7 +374,7 @@ void SimulateCommand::report(const RunResult& r) const {
                      {"factorizations", is.factorizations}, {"lu", is.lu},
                      {"contact_switches", is.contact_switches},
                      {"stages", is.stages}, {"solves", is.solves},
-                     {"face_solver", implicit_.face_solver}, {"krylov_iterations", is.krylov_iterations},
+                     {"face_solver", m.face_solver}, {"krylov_iterations", is.krylov_iterations},
                      {"seconds", {{"factor", is.t_factor}, {"lu", is.t_lu}, {"newton", is.t_newton},
                                   {"solve", is.t_solve}, {"step", is.t_step}}}};
     j["memory"] = {{"estimate_mb", m.memory.estimateMB()}, {"peak_rss_mb", m.peak_rss_mb},

@@ -25,7 +25,8 @@ void ImplicitOptions::validate() const {
   require("refresh-ratio", refresh_ratio, halfOpen(0.0, 1.0));
   require("newton-tol", newton_tol, halfOpen(0.0, 1.0));
   require("memory-limit", memory_limit_mb, nonNegative());
-  require("face-solver", face_solver == "dense" || face_solver == "krylov", "must be dense or krylov");
+  require("face-solver", face_solver == "auto" || face_solver == "dense" || face_solver == "krylov",
+          "must be auto, dense or krylov");
 }
 
 
@@ -48,6 +49,8 @@ ImplicitIntegrator::ImplicitIntegrator(const BlockModel& block, const Relaxation
     if (relaxed.state[i] == ContactState::Open) gap_[i] = Gap::Open;
   dofs_ = std::make_unique<detail::FaceDofs>(block);
   dofs_->classify(gap_);
+  if (opt_.face_solver == "auto")
+    opt_.face_solver = dofs_->unknowns() >= ImplicitOptions::kKrylovFaceUnknowns ? "krylov" : "dense";
   cache_ = std::make_unique<detail::FactorCache>(K_, C_, M_, *dofs_, opt_, stats_);
   h_ = h_ref_ = opt_.dt_initial;
   planMemory();

@@ -23,9 +23,12 @@ void ImplicitIntegrator::planMemory() {
   p.factor_mb = cache_->entryBytes() / MB;
   p.transient_mb = cache_->transientBytes() / MB;
   p.cache_asked = opt_.cache;
+  // By default 85% of what the machine has free: the estimate has been a few
+  // percent short (3% at z-graded H/24 with a cut cache), and other processes grow too
+  // (a run that took all of it was killed by the kernel beside a test suite).
   const double available = availableMB();
   p.limit_mb = opt_.memory_limit_mb > 0 ? opt_.memory_limit_mb
-               : available > 0          ? p.base_mb + available
+               : available > 0          ? p.base_mb + 0.85 * available
                                         : INFINITY;
   const double room = p.limit_mb - p.base_mb - p.transient_mb;
   const double fits = room > 0 ? std::floor(room / p.factor_mb) : 0.0;

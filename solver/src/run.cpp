@@ -107,8 +107,10 @@ class MeshRun {
     auto im = std::make_unique<ImplicitIntegrator>(block, r.relaxed, spec_.implicit_options);
     const MemoryPlan& p = im->memoryPlan();
     r.memory = p;
-    say(format("memory: about %.0f MB (%.0f MB now, %d cached factorizations of %.0f MB); limit %.0f MB",
-               p.estimateMB(), p.base_mb, p.cache, p.factor_mb, p.limit_mb));
+    r.face_solver = im->faceSolver();
+    say(format("memory: about %.0f MB (%.0f MB now, %d cached factorizations of %.0f MB); limit %.0f MB; "
+               "face solver %s", p.estimateMB(), p.base_mb, p.cache, p.factor_mb, p.limit_mb,
+               im->faceSolver().c_str()));
     if (p.cache < p.cache_asked)
       warn(format("the factor cache is cut from %d to %d factorizations to fit %.0f MB (--memory-limit, or "
                   "what the machine has free); the run refactorizes more often",

@@ -55,10 +55,12 @@ struct ImplicitOptions {
   /// stage solves for a correction to its guess, so they lose nothing measurable).
   bool single_solves = true;
   /// The contact-face method: dense (chord Newton on a dense LU, refreshed when it
-  /// stops paying) or krylov (Newton with GMRES on the exact Jacobian, the dense LU
-  /// its preconditioner, refreshed when GMRES stalls).
-  std::string face_solver = "dense";
-  double memory_limit_mb = 0;  ///< what the run may hold; 0: what the machine has available
+  /// stops paying), krylov (Newton with GMRES on the exact Jacobian, the dense LU
+  /// its preconditioner, refreshed when GMRES stalls), or auto: krylov from
+  /// kKrylovFaceUnknowns face unknowns on, where it was measured faster.
+  std::string face_solver = "auto";
+  static constexpr int kKrylovFaceUnknowns = 1000;
+  double memory_limit_mb = 0;  ///< what the run may hold; 0: 85% of what the machine has free
   void validate() const;
 };
 
@@ -69,7 +71,7 @@ struct MemoryPlan {
   double base_mb = 0;       ///< the process when the integrator starts (mesh, model, vectors)
   double factor_mb = 0;     ///< one cached factorization with its face system
   double transient_mb = 0;  ///< what a factorization needs while it runs
-  double limit_mb = 0;      ///< --memory-limit, or the process plus what is available
+  double limit_mb = 0;      ///< --memory-limit, or the process plus 85% of what is free
   int cache = 0;            ///< factorizations it keeps: the option's, or fewer to fit
   int cache_asked = 0;      ///< the option's
   double estimateMB() const { return base_mb + cache * factor_mb + transient_mb; }
@@ -105,6 +107,8 @@ class ImplicitIntegrator : public Integrator {
   const Eigen::MatrixX2d& contactFriction() const override { return ft_; }
   const ImplicitStats& stats() const { return stats_; }
   const MemoryPlan& memoryPlan() const { return memory_; }
+  /// The face method that runs (auto resolved).
+  const std::string& faceSolver() const { return opt_.face_solver; }
   void save(StateArchive& a) const override;
   /// The cached factorizations are rebuilt (the same rungs), their LUs dropped.
   void load(const StateArchive& a) override;

@@ -88,6 +88,7 @@ struct MeshRunResult {
   Energies energies;
   ImplicitStats implicit_stats;  ///< the implicit integrator's counters (zero for explicit)
   MemoryPlan memory;             ///< the implicit integrator's memory plan (zero for explicit)
+  std::string face_solver;       ///< the implicit integrator's face method (auto resolved)
   double peak_rss_mb = 0;        ///< the process's peak resident memory when this mesh finished
   StableStep stable;             ///< the explicit integrator's stable step (zero for implicit)
   double dt = 0;                 ///< the explicit step (0 for implicit)
