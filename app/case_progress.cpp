@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "log.hpp"
 #include "stop_signals.hpp"
 
 namespace groove::app {
@@ -14,8 +15,8 @@ double seconds(std::chrono::steady_clock::duration d) { return std::chrono::dura
 }  // namespace
 
 CaseProgress::CaseProgress(std::string job, bool quiet)
-    : job_(std::move(job)), quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0),
-      interval_(tty_ ? 10 : 60), last_print_(std::chrono::steady_clock::now()) {}
+    : job_(std::move(job)), quiet_(quiet || quietLog()), tty_(isatty(STDERR_FILENO) != 0),
+      interval_(tty_ || verboseLog() ? 10 : 60), last_print_(std::chrono::steady_clock::now()) {}
 
 CaseProgress::Observer& CaseProgress::observer(const std::string& label) {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -27,7 +28,7 @@ CaseProgress::Observer& CaseProgress::observer(const std::string& label) {
 void CaseProgress::say(const std::string& text) {
   if (quiet_) return;
   std::lock_guard<std::mutex> lock(mutex_);
-  std::fprintf(stderr, "%s: %s\n", job_.c_str(), text.c_str());
+  logLine("%s: %s", job_.c_str(), text.c_str());
 }
 
 void CaseProgress::finish(const std::string& label) {
@@ -60,7 +61,7 @@ void CaseProgress::maybePrint() {  // under mutex_
   const auto now = std::chrono::steady_clock::now();
   if (quiet_ || now - last_print_ < interval_) return;
   last_print_ = now;
-  for (const auto& [label, lane] : running_) std::fprintf(stderr, "%s\n", line(label, lane, now).c_str());
+  for (const auto& [label, lane] : running_) logLine("%s", line(label, lane, now).c_str());
 }
 
 void CaseProgress::Observer::start(int mesh, const RunSpec& spec) {
@@ -74,7 +75,7 @@ void CaseProgress::Observer::start(int mesh, const RunSpec& spec) {
 
 void CaseProgress::Observer::warning(int, const std::string& text) {
   std::lock_guard<std::mutex> lock(owner_.mutex_);
-  std::fprintf(stderr, "%s: warning: %s: %s\n", owner_.job_.c_str(), label_.c_str(), text.c_str());
+  logLine("%s: warning: %s: %s", owner_.job_.c_str(), label_.c_str(), text.c_str());
 }
 
 void CaseProgress::Observer::progress(int mesh, const Sample& s, const StickSlipAnalysis& a, long) {

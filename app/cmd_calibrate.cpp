@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "log.hpp"
 #include "command.hpp"
 #include "common.hpp"
 #include "groove/calibrate/calibration.hpp"
@@ -85,6 +86,10 @@ class CalibrateCommand : public Command {
     opt_.validate();
     require("curve-points", curve_points_ >= 2 && curve_points_ <= 100000,
             "must be an integer in 2 <= curve-points <= 100000");
+    if (reg_->writeConfigRequested()) {  // a template: the run files are positional, not in it
+      reg_->writeConfig();
+      return 0;
+    }
     require("runs", runs_.empty() != table_.empty(),
             runs_.empty() ? "give FEM run files or --table FILE.csv"
                           : "give run files or --table, not both");
@@ -106,7 +111,7 @@ class CalibrateCommand : public Command {
     const CalibrationResult res = calibrateAlpha(points, material_, friction_, opt_);
     std::vector<PressureFit> per;
     if (per_pressure_) per = calibrateAlphaPerPressure(points, material_, friction_, opt_);
-    for (const auto& n : res.notes) std::cerr << "groove calibrate: warning: " << n << "\n";
+    for (const auto& n : res.notes) logLine("groove calibrate: warning: %s", n.c_str());
 
     // 3. Output.
     const nlohmann::json j = report(points, res, per, skipped);
@@ -126,7 +131,7 @@ class CalibrateCommand : public Command {
     for (const auto& path : runs_) {
       CalibrationRun run = readCalibrationRun(path, "runs");
       if (!run.skipped.empty()) {
-        std::cerr << "groove calibrate: warning: skipping '" << path << "': " << run.skipped << "\n";
+        logLine("groove calibrate: warning: skipping '%s': %s", path.c_str(), run.skipped.c_str());
         skipped.push_back({{"file", path}, {"reason", run.skipped}});
         continue;
       }

@@ -39,6 +39,10 @@ class MeshCommand : public Command {
     const GrooveDesign g = design_.resolve(*reg_);
     validate(g, opt_);
     const MshVersion v = parseMshVersion(version_);
+    if (reg_->writeConfigRequested()) {
+      reg_->writeConfig(alternativeInputs(*reg_));
+      return 0;
+    }
     checkOutputPath(out_);
 
     const auto t0 = std::chrono::steady_clock::now();

@@ -23,6 +23,7 @@
 #include "groove/optimize/verify.hpp"
 #include "groove/solver/run.hpp"
 #include "case_progress.hpp"
+#include "log.hpp"
 #include "groove/solver/run_scheduler.hpp"
 #include "stop_signals.hpp"
 #include "sweep.hpp"
@@ -222,6 +223,10 @@ class OptimizeCommand : public Command {
     if (!mesh_out_.empty()) requireWritable("mesh-out", mesh_out_);
     if (!plot_.empty()) requireWritable("plot", plot_);
     if (!cache_dir_.empty()) requireCreatableDir("cache-dir", cache_dir_);
+    if (reg_->writeConfigRequested()) {  // alpha, when it came from the calibration, as a comment
+      reg_->writeConfig(calibration_.empty() ? std::set<std::string>{} : std::set<std::string>{"alpha"});
+      return 0;
+    }
 
     // 2. The reduced-model design (refuses unreachable targets with the range;
     // with --verify the FEM decides, and the loop starts from the nearest one).
@@ -330,7 +335,7 @@ class OptimizeCommand : public Command {
 
  private:
   void say(const std::string& s) const {
-    if (!json_ || isatty(STDERR_FILENO)) std::fprintf(stderr, "%s\n", s.c_str());
+    if (!json_ || isatty(STDERR_FILENO)) logLine("%s", s.c_str());
   }
 
   // The FEM side of the closed loop (FemRounds below).

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "groove/geometry/parameter.hpp"
+#include "log.hpp"
 #include "simulate_command.hpp"
 #include "stop_signals.hpp"
 #include "threads.hpp"
@@ -37,12 +38,12 @@ std::vector<double> parseList(const std::string& name, const std::string& text) 
 }
 
 // The command line's view of a run: the stage lines, a progress line (redrawn every
-// second on a terminal, a line a minute in a log, so a batch run shows where it is),
-// warnings, and SIGINT / SIGTERM as the stop request.
+// second on a terminal, a line a minute in a log, every ten seconds with -v, so a
+// batch run shows where it is), warnings, and SIGINT / SIGTERM as the stop request.
 class TerminalObserver : public RunObserver {
  public:
   TerminalObserver(bool quiet, bool json, bool signals, double u_max, double L)
-      : quiet_(quiet), tty_(isatty(STDERR_FILENO) && !quiet), json_(json), signals_(signals),
+      : quiet_(quiet || quietLog()), tty_(isatty(STDERR_FILENO) && !quiet_), json_(json), signals_(signals),
         u_max_(u_max), L_(L), start_(std::chrono::steady_clock::now()) {
     for (auto& p : lanes_) p.last = start_;
   }
@@ -53,12 +54,12 @@ class TerminalObserver : public RunObserver {
     if (quiet_ || (json_ && !tty_)) return;
     std::lock_guard<std::mutex> lock(mutex_);
     endLine();
-    std::fprintf(stderr, "%s%s\n", tag(mesh), line.c_str());
+    logLine("%s%s", tag(mesh), line.c_str());
   }
   void warning(int mesh, const std::string& line) override {
     std::lock_guard<std::mutex> lock(mutex_);
     endLine();
-    std::fprintf(stderr, "groove simulate: warning: %s%s\n", tag(mesh), line.c_str());
+    logLine("groove simulate: warning: %s%s", tag(mesh), line.c_str());
   }
   void progress(int mesh, const Sample& s, const StickSlipAnalysis& a, long steps) override {
     if (quiet_ || (tty_ && mesh == 1)) return;  // a terminal shows the run's own mesh
@@ -69,16 +70,20 @@ class TerminalObserver : public RunObserver {
       p.U0 = s.U;
     }
     const auto now = std::chrono::steady_clock::now();
-    if (now - p.last < std::chrono::seconds(tty_ ? 1 : 60)) return;
+    if (now - p.last < std::chrono::seconds(tty_ ? 1 : verboseLog() ? 10 : 60)) return;
     p.last = now;
     const double el = std::chrono::duration<double>(now - start_).count();
     const double eta = u_max_ > 0 ? el * (u_max_ - s.U) / std::max(s.U - p.U0, 1e-300) : -1;
-    std::fprintf(stderr,
-                 tty_ ? "\r  %sU/L %.3e  cycles %d  mu_M %s  F_T/F_N %.4f  S~ %.3f  %.0f steps/s  ETA %s   "
-                      : "groove simulate: %sU/L %.3e, cycles %d, mu_M %s, F_T/F_N %.4f, S~ %.3f, %.0f steps/s, ETA %s\n",
-                 tag(mesh), s.U / L_, a.cycles(), a.muM() ? std::to_string(*a.muM()).substr(0, 6).c_str() : "-",
-                 s.FT_FN, s.S_tilde, (steps - p.steps0) / el,
-                 eta >= 0 ? (std::to_string(int(eta)) + " s").c_str() : "-");
+    const std::string mu = a.muM() ? std::to_string(*a.muM()).substr(0, 6) : "-";
+    const std::string left = eta >= 0 ? std::to_string(int(eta)) + " s" : "-";
+    if (tty_)
+      std::fprintf(stderr, "\r  %sU/L %.3e  cycles %d  mu_M %s  F_T/F_N %.4f  S~ %.3f  %.0f steps/s  ETA %s   ",
+                   tag(mesh), s.U / L_, a.cycles(), mu.c_str(), s.FT_FN, s.S_tilde, (steps - p.steps0) / el,
+                   left.c_str());
+    else
+      logLine("groove simulate: %sU/L %.3e, cycles %d, mu_M %s, F_T/F_N %.4f, S~ %.3f, %.0f steps/s, ETA %s",
+              tag(mesh), s.U / L_, a.cycles(), mu.c_str(), s.FT_FN, s.S_tilde, (steps - p.steps0) / el,
+              left.c_str());
     drew_ = tty_;
   }
   bool stopRequested() const override { return signals_ && StopSignals::received() != 0; }
@@ -166,12 +171,15 @@ void SimulateCommand::setup(CLI::App& cmd) {
         "wall time between checkpoints (0: only on SIGINT / SIGTERM, which always write one "
         "and stop the run)", "s");
   r.add("output", "resume", &resume_,
-        "continue the run of this checkpoint (RUN.h5 or RUN.h5.ckpt); every other input must "
-        "be the checkpoint's");
+        "continue the run of this checkpoint (RUN.h5 or RUN.h5.ckpt); every input not given is "
+        "taken from it, and one given must be the checkpoint's");
   r.add("output", "snapshot-u", &snapshots_,
         "field snapshots at these plate displacements U [length], comma separated");
   r.add("output", "snapshot-every", &sim_.snapshot_every,
         "and a field snapshot every this much U (0: none)", "length");
+  r.addFlag("output", "mirror-output", &mirror_output_,
+            "write the half model's mesh and fields mirrored about x = W/2 (the whole block, for "
+            "ParaView; x components of vectors flipped on the image)");
   r.addFlag("output", "json", &json_, "print one JSON summary object on stdout");
   r.addFlag("output", "check", &check_,
             "validate every input and print them resolved (JSON); run nothing, write nothing");
@@ -190,8 +198,25 @@ AttributeMap SimulateCommand::resolve() {
 // A resume continues the same run: every input that changes what is computed
 // (the code version included) must be the checkpoint's.
 bool SimulateCommand::whereNotWhat(const std::string& k) {
-  return k == "out" || k == "json" || k == "resume" || k == "checkpoint" || k == "checkpoint-every" ||
+  return k == "out" || k == "json" || k == "resume" || k == "checkpoint" || k == "checkpoint_every" ||
          k == "check";
+}
+
+UnitMap SimulateCommand::units() {
+  CLI::App app;
+  SimulateCommand c;
+  c.setup(app);
+  return parameterUnits(*c.reg_);
+}
+
+// --resume alone: every input not given comes from the checkpoint (paths and the
+// output format are this invocation's; the cadence of checkpoints is the run's).
+void SimulateCommand::adoptResumeInputs() {
+  ckpt_path_ = resume_.size() > 5 && resume_.substr(resume_.size() - 5) == ".ckpt" ? resume_ : resume_ + ".ckpt";
+  resume_state_ = std::make_unique<StateArchive>(StateArchive::read(ckpt_path_, "resume"));
+  reg_->adopt(resume_state_->parameters, [](const std::string& key) {
+    return whereNotWhat(key) && key != "checkpoint_every";
+  });
 }
 
 void SimulateCommand::checkResume(const AttributeMap& now, const AttributeMap& then, const std::string& path) {
@@ -215,6 +240,7 @@ void SimulateCommand::checkResume(const AttributeMap& now, const AttributeMap& t
 
 void SimulateCommand::validateAll() {
   reg_->applyConfig();
+  if (!resume_.empty()) adoptResumeInputs();
   mesh_.half = !full_;
   const GrooveDesign g = design_.resolve(*reg_);
   material_.validate();
@@ -241,11 +267,9 @@ void SimulateCommand::validateAll() {
   sim_.analysis.v_rapid = 5.0 * loading_.V;
   sim_.analysis.validate();
   require("checkpoint-every", sim_.checkpoint_every_s, nonNegative());
-  if (!resume_.empty()) {
-    ckpt_path_ = resume_.size() > 5 && resume_.substr(resume_.size() - 5) == ".ckpt" ? resume_ : resume_ + ".ckpt";
-    if (out_.empty()) out_ = ckpt_path_.substr(0, ckpt_path_.size() - 5);
-    resume_state_ = std::make_unique<StateArchive>(StateArchive::read(ckpt_path_, "resume"));
-  }
+  require("mirror-output", !(mirror_output_ && full_),
+          "mirrors the half model; with --full the mesh is the whole block already");
+  if (!resume_.empty() && out_.empty()) out_ = ckpt_path_.substr(0, ckpt_path_.size() - 5);
   if (!out_.empty()) requireWritable("out", out_);
   if (checkpoint_.empty() && !out_.empty()) checkpoint_ = resume_.empty() ? out_ + ".ckpt" : ckpt_path_;
   if (!checkpoint_.empty()) requireWritable("checkpoint", checkpoint_);
@@ -284,6 +308,8 @@ RunSpec SimulateCommand::spec() const {
   s.checkpoint = checkpoint_;
   s.resume = resume_state_.get();
   s.parameters = parameterAttributes(*reg_);
+  s.parameter_units = parameterUnits(*reg_);
+  s.mirror_output = mirror_output_;
   s.check_resume = [now = s.parameters](const StateArchive& a, const std::string& path) {
     checkResume(now, a.parameters, path);
   };
@@ -294,6 +320,10 @@ int SimulateCommand::run() {
   // 1. Everything validated before any work.
   const AttributeMap resolved = resolve();
   applyThreads(threads_);
+  if (reg_->writeConfigRequested()) {
+    reg_->writeConfig(alternativeInputs(*reg_));
+    return 0;
+  }
   if (check_) {
     std::cout << toJson(resolved).dump(2) << "\n";
     return 0;
@@ -306,7 +336,9 @@ int SimulateCommand::run() {
   if (!checkpoint_.empty()) signals.emplace();
   const RunSpec s = spec();
   if (resume_state_ && !quiet_ && (!json_ || isatty(STDERR_FILENO)))
-    std::fprintf(stderr, "resuming from %s\n", ckpt_path_.c_str());
+    logLine("resuming from %s", ckpt_path_.c_str());
+  if (verboseLog())
+    for (const auto& [k, v] : resolved) logDetail("input %s = %s", k.c_str(), toJson(AttributeMap{{k, v}})[k].dump().c_str());
   RunResult r;
   {
     TerminalObserver observer(quiet_, json_, signals.has_value(), sim_.u_max, s.design.L);
@@ -391,6 +423,8 @@ void SimulateCommand::report(const RunResult& r) const {
     j["events"].push_back({{"U", ev.U}, {"mu_peak", ev.mu_peak}, {"S_c", ev.S_c},
                            {"S_onset", ev.S_onset}, {"brp_count", ev.brp_count}});
   if (!out_.empty()) j["out"] = out_;
+  if (j.contains("implicit"))
+    logDetail("implicit: %s", j["implicit"].dump().c_str());
   if (json_) {
     std::cout << j.dump(2) << "\n";
     return;

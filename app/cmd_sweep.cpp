@@ -33,8 +33,10 @@
 #include "common.hpp"
 #include "groove/geometry/parameter.hpp"
 #include "case_progress.hpp"
+#include "log.hpp"
 #include "groove/solver/run_scheduler.hpp"
 #include "stop_signals.hpp"
+#include "simulate_command.hpp"
 #include "sweep.hpp"
 #include "threads.hpp"
 
@@ -288,8 +290,8 @@ class SweepCommand : public Command {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     int failed = 0;
     for (const auto& r : results) failed += r.status == "failed";
-    std::fprintf(stderr, "sweep: %zu cases (%d failed) in %.1f s on %d rank(s); index %s\n",
-                 s.cases.size(), failed, wall, size, (dir / "index.csv").c_str());
+    logLine("sweep: %zu cases (%d failed) in %.1f s on %d rank(s); index %s", s.cases.size(), failed, wall,
+            size, (dir / "index.csv").c_str());
     if (json_) {
       nlohmann::json j;
       j["out"] = s.out;
@@ -353,7 +355,7 @@ class SweepCommand : public Command {
     {
       std::ofstream f(tmp);
       f << "case,key";
-      for (const auto& n : names) f << ',' << n;
+      for (const auto& n : names) f << ',' << fileKey(n);
       f << ",mu_M,S_c,cycles,periodic,wall_s,status,run_file\n";
       for (std::size_t i = 0; i < results.size(); ++i) {
         f << i << ',' << keys[i];
@@ -367,22 +369,70 @@ class SweepCommand : public Command {
       }
     }
     fs::rename(tmp, csv);
-    // The same table in HDF5 (a RunFile with the index as its events-free summary).
-    RunFile idx;
-    idx.parameters["code"] = std::string("groove");
-    idx.parameters["version"] = std::string(version());
-    idx.parameters["model"] = std::string("sweep-index");
-    idx.parameters["cases"] = (long long)results.size();
-    idx.summary["csv"] = std::string("index.csv");
+    // The same table in HDF5: /cases, one 1-D dataset per column, one row per case.
+    Table t;
+    std::vector<long long> row(results.size());
+    std::vector<std::string> key(results.size()), status(results.size()), file(results.size());
+    std::vector<double> mu(results.size()), sc(results.size()), wall(results.size());
+    std::vector<long long> cycles(results.size()), periodic(results.size());
     for (std::size_t i = 0; i < results.size(); ++i) {
-      const std::string p = "case" + std::to_string(i) + "_";
-      idx.summary[p + "key"] = keys[i];
-      idx.summary[p + "mu_M"] = results[i].mu_M;
-      idx.summary[p + "S_c"] = results[i].S_c;
-      idx.summary[p + "status"] = results[i].status;
-      for (const auto& [k, v] : s.cases[i]) idx.summary[p + k] = v;
+      const CaseResult& r = results[i];
+      row[i] = (long long)i;
+      key[i] = keys[i];
+      status[i] = r.status;
+      file[i] = fs::relative(r.run_file.empty() ? dir : fs::path(r.run_file), dir).string();
+      mu[i] = r.mu_M;
+      sc[i] = r.S_c;
+      wall[i] = r.wall_s;
+      cycles[i] = r.cycles;
+      periodic[i] = r.periodic;
     }
-    idx.write((dir / "index.h5").string());
+    t.columns = {{"case", row}, {"key", key}, {"status", status}, {"run_file", file}, {"mu_M", mu},
+                 {"S_c", sc}, {"wall_s", wall}, {"cycles", cycles}, {"periodic", periodic}};
+    const UnitMap units = SimulateCommand::units();
+    t.units = {{"mu_M", "-"}, {"S_c", "-"}, {"wall_s", "s"}};
+    for (const auto& n : names) {
+      std::vector<std::string> v;
+      for (const auto& c : s.cases) v.push_back(c.count(n) ? c.at(n) : "");
+      const std::string k = fileKey(n);
+      t.columns[k] = typedColumn(v);
+      if (units.count(k) && std::holds_alternative<std::vector<double>>(t.columns[k])) t.units[k] = units.at(k);
+    }
+    writeTableFile((dir / "index.h5").string(),
+                   {{"code", std::string("groove")}, {"version", std::string(version())},
+                    {"model", std::string("sweep-index")}, {"cases", (long long)results.size()},
+                    {"csv", std::string("index.csv")}},
+                   "cases", t);
+  }
+
+  // A column of case inputs as the values they are: integers (booleans as 0/1) when
+  // every case gives one, else numbers (NaN where a case gives none), else text.
+  static Column typedColumn(const std::vector<std::string>& v) {
+    auto all = [&](auto parse) { return std::all_of(v.begin(), v.end(), parse); };
+    auto whole = [](const std::string& x, auto conv) {
+      char* end = nullptr;
+      conv(x.c_str(), &end);
+      return !x.empty() && *end == '\0';
+    };
+    auto integer = [&](const std::string& x) { return whole(x, [](const char* c, char** e) { return std::strtoll(c, e, 10); }); };
+    auto real = [&](const std::string& x) { return whole(x, [](const char* c, char** e) { return std::strtod(c, e); }); };
+    auto boolean = [](const std::string& x) { return x == "true" || x == "false"; };
+    if (all(boolean)) {
+      std::vector<long long> c;
+      for (const auto& x : v) c.push_back(x == "true");
+      return c;
+    }
+    if (all(integer)) {
+      std::vector<long long> c;
+      for (const auto& x : v) c.push_back(std::strtoll(x.c_str(), nullptr, 10));
+      return c;
+    }
+    if (all([&](const std::string& x) { return x.empty() || real(x); })) {
+      std::vector<double> c;
+      for (const auto& x : v) c.push_back(x.empty() ? NAN : std::strtod(x.c_str(), nullptr));
+      return c;
+    }
+    return v;
   }
 
   std::string config_, out_, shard_;

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "log.hpp"
 #include "command.hpp"
 #include "common.hpp"
 #include "groove/calibrate/reduced_dynamics.hpp"
@@ -85,6 +86,10 @@ class TheoryCommand : public Command {
     } else {
       require("out", out_.empty(), "--out needs --simulate");
     }
+    if (reg_->writeConfigRequested()) {
+      reg_->writeConfig(alternativeInputs(*reg_));
+      return 0;
+    }
 
     // 2. Closed forms.
     nlohmann::json j;
@@ -152,7 +157,9 @@ class TheoryCommand : public Command {
     runfile.parameters = parameterAttributes(*reg_);
     runfile.parameters["model"] = std::string("reduced-1d");
     runfile.parameters["kappa"] = m.kappa();
-    const bool tty = isatty(STDERR_FILENO) && !json_;
+    runfile.parameter_units = parameterUnits(*reg_);
+    runfile.parameter_units["kappa"] = "-";
+    const bool tty = isatty(STDERR_FILENO) && !json_ && !quietLog();
     auto last = std::chrono::steady_clock::now();
     auto progress = [&](const Sample& s, const StickSlipAnalysis& a) {
       if (!tty) return;

@@ -83,6 +83,10 @@ void addBlockParameters(ParamRegistry& reg, Loading& l, DesignInput& d, Material
   addFriction(reg, f);
 }
 
+std::set<std::string> alternativeInputs(const ParamRegistry& reg) {
+  return {reg.given("groove-width") ? "phi" : "groove-width"};
+}
+
 void requireWritable(const std::string& name, const std::string& path) {
   namespace fs = std::filesystem;
   require(name, !path.empty(), "must be a file path");
@@ -109,12 +113,23 @@ void requireCreatableDir(const std::string& name, const std::string& path) {
           "'" + path + "' cannot be created: '" + up.string() + "' is not a writable directory");
 }
 
+std::string fileKey(std::string flag) {
+  std::replace(flag.begin(), flag.end(), '-', '_');
+  return flag;
+}
+
 AttributeMap parameterAttributes(const ParamRegistry& reg) {
   AttributeMap m;
   for (const auto& kv : reg.values())  // (no structured binding: clang 14 cannot capture one)
-    std::visit([&](const auto& x) { m[kv.first] = x; }, kv.second);
+    std::visit([&](const auto& x) { m[fileKey(kv.first)] = x; }, kv.second);
   m["code"] = std::string("groove");
   m["version"] = std::string(version());
+  return m;
+}
+
+UnitMap parameterUnits(const ParamRegistry& reg) {
+  UnitMap m;
+  for (const auto& [name, unit] : reg.units()) m[fileKey(name)] = unit;
   return m;
 }
 

@@ -30,6 +30,9 @@ void addDesign(ParamRegistry& reg, DesignInput& d);
 /// The groups every physics subcommand takes, in --help order: loading, design,
 /// material, friction.
 void addBlockParameters(ParamRegistry& reg, Loading& l, DesignInput& d, Material& m, Friction& f);
+/// The inputs --write-config writes as comments: of phi and groove-width (one or the
+/// other), the one not given.
+std::set<std::string> alternativeInputs(const ParamRegistry& reg);
 
 /// Throws ParameterError(name) unless `path` can be created (its directory
 /// exists and is writable). Creates nothing.
@@ -39,8 +42,13 @@ void requireWritable(const std::string& name, const std::string& path);
 /// can be created with its parents. Creates nothing.
 void requireCreatableDir(const std::string& name, const std::string& path);
 
-/// Attributes for /parameters: the registry's values plus code name and version.
+/// The run file's (and --json's) name of a flag: underscores for hyphens (mu-s -> mu_s).
+std::string fileKey(std::string flag);
+/// Attributes for /parameters: the registry's values under their file keys, plus
+/// code name and version.
 AttributeMap parameterAttributes(const ParamRegistry& reg);
+/// /parameters/units: the unit of every real-valued parameter, by file key.
+UnitMap parameterUnits(const ParamRegistry& reg);
 nlohmann::json toJson(const AttributeMap& m);
 
 const char* version();

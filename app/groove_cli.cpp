@@ -11,6 +11,7 @@
 #include "command.hpp"
 #include "common.hpp"
 #include "groove/geometry/parameter.hpp"
+#include "log.hpp"
 
 namespace groove::app {
 
@@ -72,6 +73,15 @@ int runGroove(int argc, char** argv) {
                "user-chosen; defaults are the paper's values with E = rho = H = 1."};
   app.set_version_flag("--version", std::string("groove ") + version());
   app.require_subcommand(1);
+  // -q / -v anywhere on the line (before or after the command: fallthrough).
+  bool quiet = false, verbose = false;
+  CLI::Option* q = app.add_flag("-q,--quiet", quiet,
+                                "only errors and the final result: no stage, progress or warning lines");
+  app.add_flag("-v,--verbose", verbose,
+               "more detail: the resolved inputs, progress lines every 10 s in a log, solver counters")
+      ->excludes(q);
+  app.fallthrough();
+  setVerbosity(Verbosity::Normal);  // (the tests call this function many times in one process)
 
   std::map<CLI::App*, std::unique_ptr<Command>> commands;
   auto add = [&](const char* name, const char* help, std::unique_ptr<Command> c) {
@@ -104,6 +114,7 @@ int runGroove(int argc, char** argv) {
     suggest(app, argc, argv);
     return kExitBadInput;
   }
+  setVerbosity(quiet ? Verbosity::Quiet : verbose ? Verbosity::Verbose : Verbosity::Normal);
   for (auto& [sub, cmd] : commands) {
     if (!sub->parsed()) continue;
     try {

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "groove/geometry/parameter.hpp"
@@ -62,7 +64,7 @@ CLI::Option* ParamRegistry::add(const std::string& section, const std::string& n
                 ->type_name("FLOAT")
                 ->check(finiteNumber(name))
                 ->group(section);
-  entries_.push_back({section, name, value, o});
+  entries_.push_back({section, name, value, o, unit});
   return o;
 }
 
@@ -95,6 +97,10 @@ void ParamRegistry::addConfigOption() {
   cmd_.add_option("--config", config_path_,
                   "TOML file with any of these parameters (top level or in a table named after "
                   "the group: [material], [friction], ...); flags override it")
+      ->type_name("FILE.toml");
+  cmd_.add_option("--write-config", write_config_path_,
+                  "write every parameter of this command with its value (defaults, the config's "
+                  "and the flags') as a TOML file for --config, and exit without running")
       ->type_name("FILE.toml");
 }
 
@@ -195,8 +201,8 @@ void ParamRegistry::applyConfig() {
   }
 }
 
-std::map<std::string, std::variant<double, long long, std::string>> ParamRegistry::values() const {
-  std::map<std::string, std::variant<double, long long, std::string>> m;
+ParamRegistry::Values ParamRegistry::values() const {
+  Values m;
   for (const auto& e : entries_)
     std::visit(
         [&](auto* p) {
@@ -207,6 +213,113 @@ std::map<std::string, std::variant<double, long long, std::string>> ParamRegistr
         },
         e.target);
   return m;
+}
+
+std::map<std::string, std::string> ParamRegistry::units() const {
+  std::map<std::string, std::string> m;
+  for (const auto& e : entries_)
+    if (!e.unit.empty()) m[e.name] = e.unit;
+  return m;
+}
+
+}  // namespace groove::app
+
+namespace groove::app {
+
+void ParamRegistry::adopt(const Values& m, const std::function<bool(const std::string&)>& skip) {
+  for (auto& e : entries_) {
+    if (e.option->count() > 0 || e.from_config) continue;  // given: the caller checks it
+    std::string key = e.name;
+    std::replace(key.begin(), key.end(), '-', '_');
+    auto it = m.find(key);
+    if (skip(key) || it == m.end()) continue;
+    bool differs = false;
+    std::visit(
+        [&](auto* p) {
+          using T = std::remove_pointer_t<decltype(p)>;
+          if constexpr (std::is_same_v<T, double> || std::is_same_v<T, std::string>) {
+            if (const auto* v = std::get_if<T>(&it->second)) {
+              differs = *p != *v;
+              *p = *v;
+            }
+          } else if (const auto* v = std::get_if<long long>(&it->second)) {
+            differs = static_cast<long long>(*p) != *v;
+            *p = static_cast<T>(*v);
+          }
+        },
+        e.target);
+    // (an input such as groove-width or grading changes what its default would have been)
+    e.from_config = differs;
+  }
+}
+
+namespace {
+std::string tomlString(const std::string& s) {
+  std::string q = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') q += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      q += buf;
+    } else {
+      q += c;
+    }
+  }
+  return q + "\"";
+}
+std::string tomlReal(double x) {
+  char buf[32];
+  for (int p = 6; p <= 17; ++p) {  // the shortest text that reads back as x
+    std::snprintf(buf, sizeof buf, "%.*g", p, x);
+    if (std::strtod(buf, nullptr) == x) break;
+  }
+  std::string t = buf;
+  return t.find_first_of(".e") == std::string::npos ? t + ".0" : t;  // a TOML float
+}
+}  // namespace
+
+void ParamRegistry::writeConfig(const std::set<std::string>& commented) const {
+  const std::string& path = write_config_path_;
+  std::ostringstream out;
+  out << "# groove " << cmd_.get_name() << " parameters (read with --config FILE.toml; flags override it).\n"
+      << "# Units are consistent and user-chosen; [-] is dimensionless.\n";
+  std::vector<std::string> sections;
+  for (const auto& e : entries_)
+    if (std::find(sections.begin(), sections.end(), e.section) == sections.end()) sections.push_back(e.section);
+  for (const auto& section : sections) {
+    out << "\n[" << section << "]\n";
+    for (const auto& e : entries_) {
+      if (e.section != section) continue;
+      const std::string value = std::visit(
+          [](auto* p) -> std::string {
+            using T = std::remove_pointer_t<decltype(p)>;
+            if constexpr (std::is_same_v<T, double>) return tomlReal(*p);
+            else if constexpr (std::is_same_v<T, std::string>) return tomlString(*p);
+            else if constexpr (std::is_same_v<T, bool>) return *p ? "true" : "false";
+            else return std::to_string(*p);
+          },
+          e.target);
+      out << "# " << e.option->get_description() << "\n"
+          << (commented.count(e.name) ? "# " : "") << e.name << " = " << value << "\n";
+    }
+  }
+  namespace fs = std::filesystem;
+  const fs::path target(path), dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  const std::string tmp = path + ".part";
+  bool ok = fs::is_directory(dir) && !fs::is_directory(target);
+  if (ok) {
+    std::ofstream f(tmp);
+    f << out.str();
+    f.close();
+    ok = bool(f);
+  }
+  if (!ok) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw ParameterError("write-config", "parameter 'write-config': cannot write '" + path + "'");
+  }
+  fs::rename(tmp, target);
 }
 
 }  // namespace groove::app

@@ -4,7 +4,9 @@
 // (flags override the file; unknown keys and wrong types are refused), and
 // records which values were given explicitly.
 #include <CLI/CLI.hpp>
+#include <functional>
 #include <map>
+#include <set>
 #include <string>
 #include <variant>
 #include <vector>
@@ -24,8 +26,9 @@ class ParamRegistry {
                    const std::string& help);
   CLI::Option* addFlag(const std::string& section, const std::string& name, bool* value,
                        const std::string& help);
-  /// Adds --config FILE.toml.
+  /// Adds --config FILE.toml and --write-config FILE.toml.
   void addConfigOption();
+  using Values = std::map<std::string, std::variant<double, long long, std::string>>;
 
   /// After CLI parsing: applies the config file to every value not given as a
   /// flag. Throws ParameterError on unknown keys, wrong types, unreadable files.
@@ -33,19 +36,32 @@ class ParamRegistry {
   /// True when the value was given on the command line or in the config file.
   bool given(const std::string& name) const;
   /// Every registered value as (name, value) for /parameters and --json.
-  std::map<std::string, std::variant<double, long long, std::string>> values() const;
+  Values values() const;
+  /// Takes every value not given from `m` (keyed with underscores, as /parameters),
+  /// except the keys `skip` names; one that differs from the default counts as given.
+  void adopt(const Values& m, const std::function<bool(const std::string& key)>& skip);
+  /// True when --write-config was given.
+  bool writeConfigRequested() const { return !write_config_path_.empty(); }
+  /// Writes --write-config's TOML: every parameter with its current value in the table
+  /// of its group, each after a comment with its help (unit, allowed range); the
+  /// entries named in `commented` as comments (inputs that exclude one another).
+  /// Throws ParameterError("write-config") when the file cannot be written.
+  void writeConfig(const std::set<std::string>& commented = {}) const;
+  /// The unit of every real-valued parameter, by name ("-": dimensionless).
+  std::map<std::string, std::string> units() const;
 
  private:
   struct Entry {
     std::string section, name;
     std::variant<double*, int*, std::string*, bool*> target;
     CLI::Option* option;
-    bool from_config = false;
+    std::string unit;
+    bool from_config = false;  ///< set by the config file or adopted from a checkpoint
   };
   Entry* find(const std::string& key);
   CLI::App& cmd_;
   std::vector<Entry> entries_;
-  std::string config_path_;
+  std::string config_path_, write_config_path_;
 };
 
 }  // namespace groove::app

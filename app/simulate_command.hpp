@@ -26,9 +26,12 @@ class SimulateCommand : public Command {
   /// Inputs that say where a run goes, not what it computes (out, checkpoint, json, ...):
   /// a resume may differ in them, and the run cache's key leaves them out.
   static bool whereNotWhat(const std::string& key);
+  /// /parameters/units of a simulate run (the sweep index's columns).
+  static UnitMap units();
 
  private:
   void validateAll();
+  void adoptResumeInputs();
   void report(const RunResult& r) const;
 
   std::unique_ptr<ParamRegistry> reg_;
@@ -47,7 +50,7 @@ class SimulateCommand : public Command {
   std::string integrator_ = "implicit", out_, snapshots_, checkpoint_, resume_, ckpt_path_;
   std::unique_ptr<StateArchive> resume_state_;
   int max_steps_ = 0, threads_ = 0;
-  bool json_ = false, no_periodic_stop_ = false, check_ = false;
+  bool json_ = false, no_periodic_stop_ = false, check_ = false, mirror_output_ = false;
 };
 
 }  // namespace groove::app

@@ -9,7 +9,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
   libopenmpi-dev openmpi-bin
-  python3 python3-h5py python3-matplotlib python3-numpy python3-pil python3-meshio
+  python3 python3-h5py python3-matplotlib python3-numpy python3-pil python3-meshio python3-pandas
   clang libclang-rt-14-dev
 )
 missing=()

@@ -63,3 +63,12 @@ if(TARGET groove AND EXISTS /usr/bin/python3)
            COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/app/xdmf_check.py
                    $<TARGET_FILE:groove> ${CMAKE_CURRENT_BINARY_DIR}/xdmf_check)
 endif()
+
+# The run file and the sweep index against docs/run-file.md (h5py and pandas): every
+# documented object with its type and units, nothing undocumented, the index a table.
+if(TARGET groove AND EXISTS /usr/bin/python3)
+  add_test(NAME run_file_schema
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/app/schema_check.py
+                   $<TARGET_FILE:groove> ${CMAKE_CURRENT_BINARY_DIR}/schema_check
+                   ${PROJECT_SOURCE_DIR}/docs/run-file.md)
+endif()

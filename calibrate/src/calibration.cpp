@@ -445,9 +445,15 @@ CalibrationRun readCalibrationRun(const std::string& path, const std::string& pa
     }
     return std::nullopt;
   };
-  auto param = [&](const char* name) {
-    const auto v = number("/parameters", name);
-    if (!v) fail(std::string("no /parameters@") + name + " (not a FEM run file?)");
+  // Schema version 1 (no /@schema_version) differs here only in its keys: mu-s, not mu_s.
+  const long long schema = runFileSchema(path, parameter);
+  if (schema != 1 && schema != kRunFileSchema)
+    fail("has run-file schema version " + std::to_string(schema) + "; this groove reads version " +
+         std::to_string(kRunFileSchema) + " (and version 1)");
+  auto param = [&](std::string name) {
+    if (schema == 1) std::replace(name.begin(), name.end(), '_', '-');
+    const auto v = number("/parameters", name.c_str());
+    if (!v) fail("no /parameters@" + name + " (not a FEM run file?)");
     return *v;
   };
   std::string model;
@@ -468,7 +474,7 @@ CalibrationRun readCalibrationRun(const std::string& path, const std::string& pa
   p.L = param("L");
   p.H = param("H");
   run.material = {param("E"), param("nu"), param("rho"), param("eta1"), param("eta2")};
-  run.friction = {param("mu-s"), param("mu-k"), param("vc"), param("ve")};
+  run.friction = {param("mu_s"), param("mu_k"), param("vc"), param("ve")};
 
   const auto periodic = number("/summary", "periodic");
   const auto mu = number("/summary", "mu_M"), sc = number("/summary", "S_c");

@@ -57,6 +57,7 @@ class MeshRun {
                   "push starts from the last equilibrium)", r.relaxed.unsettled));
     std::unique_ptr<Integrator> in = integrator(block, r);
     if (run_file) run_file->setMesh(block.mesh().nodes, block.mesh().tets.cast<long long>(), "Tetrahedron");
+    if (run_file && spec_.mirror_output && mesh_options.half) run_file->mirrorAbout(spec_.design.W / 2);
 
     StickSlipAnalysis analysis(opt.analysis);
     opt.stop_requested = stop_;
@@ -136,6 +137,8 @@ void writeRunFile(const RunSpec& spec, const RunResult& res, RunFile& file) {
   file.parameters = spec.parameters;
   file.parameters["model"] = std::string("fem-3d");
   file.parameters["dt_used"] = m.dt;
+  file.parameter_units = spec.parameter_units;
+  file.parameter_units["dt_used"] = "time";
   file.events = m.events;
   file.summary = {{"mu_M", m.mu_M.value_or(NAN)},
                   {"S_c", m.S_c.value_or(NAN)},

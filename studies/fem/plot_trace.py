@@ -34,7 +34,7 @@ def main():
             line, = ax1.plot(U, F, lw=0.8, label=label)
             ax1.plot(ev["U_peak"][:] / L, ev["mu_peak"][:], "o", color=line.get_color(), ms=4)
             ax2.plot(U, S, lw=0.8, color=line.get_color())
-            mus, muk = p["mu-s"], p["mu-k"]
+            mus, muk = p["mu_s"], p["mu_k"]
     ax1.axhline(mus, ls=":", color="k", lw=0.8, label="mu_S")
     ax1.axhline(muk, ls="--", color="k", lw=0.8, label="mu_K")
     ax1.set_ylabel("F_T / F_N")

@@ -20,7 +20,9 @@ PAPER = dict(E=1.0, nu=0.34, rho=1.0, eta1=2.83, eta2=2.83, mu_s=0.38, mu_k=0.1,
 
 
 def attrs(h5, group):
-    return {k: (v.decode() if isinstance(v, bytes) else v) for k, v in h5[group].attrs.items()}
+    """A group's attributes by their schema-2 keys (underscores); schema-1 files (no
+    /@schema_version) had hyphenated keys and fixed-length strings (bytes in h5py)."""
+    return {k.replace("-", "_"): (v.decode() if isinstance(v, bytes) else v) for k, v in h5[group].attrs.items()}
 
 
 class Run:
@@ -43,7 +45,7 @@ class Run:
                     self.snapshots.append(s)
 
     def num(self, key):
-        return float(self.p[key])
+        return float(self.p[key.replace("-", "_")])
 
     @property
     def mu_M(self):

@@ -22,7 +22,7 @@ if os.path.isfile(af):
     with open(af) as f:
         alpha_fit = json.load(f).get("alpha")
 L = runs[0].num("L")
-mu_s, mu_k = runs[0].num("mu-s"), runs[0].num("mu-k")
+mu_s, mu_k = runs[0].num("mu_s"), runs[0].num("mu_k")
 pexts = sorted({r.num("pext") for r in runs})
 phis = sorted({r.num("phi") for r in runs})
 dx = runs[0].num("dx")

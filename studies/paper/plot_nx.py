@@ -32,7 +32,7 @@ fig, axes = plt.subplots(1, 2, figsize=(9, 3.6))
 summary = []
 for k, d in enumerate(args):
     runs = pl.runs(os.path.join(d, "nx"))
-    mu_s, mu_k = runs[0].num("mu-s"), runs[0].num("mu-k")
+    mu_s, mu_k = runs[0].num("mu_s"), runs[0].num("mu_k")
     dx = runs[0].num("dx")
     for p in sorted({r.num("pext") for r in runs}):
         rs = sorted([r for r in runs if r.num("pext") == p], key=lambda r: r.num("nx"))

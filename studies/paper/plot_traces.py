@@ -20,7 +20,7 @@ out = sys.argv[1]
 runs = {round(r.num("phi"), 6): r for r in pl.runs(os.path.join(out, "traces"))}
 flat, grooved = runs[0.0], runs[0.5]
 snap = pl.runs(os.path.join(out, "traces_snapshots"))[0]
-mu_s, mu_k = flat.num("mu-s"), flat.num("mu-k")
+mu_s, mu_k = flat.num("mu_s"), flat.num("mu_k")
 L = flat.num("L")
 summary = {}
 # The convergence check (pass 3 of traces.sh): both designs on the finer mesh.

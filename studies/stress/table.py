@@ -15,7 +15,7 @@ rows = paperlib.index(out)
 
 def summary(path):
     with h5py.File(path, "r") as h:
-        s = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in h["summary"].attrs.items()}
+        s = paperlib.attrs(h, "summary")
         finite = all(bool(h["timeseries"][k][()].size == 0 or
                           math.isfinite(float(abs(h["timeseries"][k][()]).max())))
                      for k in ("FT_FN", "S_tilde", "v_max"))

@@ -65,7 +65,7 @@ TEST_F(Cli, DefaultMeshIsGradedH12OrTwoCellsPerPillar) {
     const auto r = run("simulate --check " + args);
     EXPECT_EQ(r.status, 0) << r.err;
     const auto j = nlohmann::json::parse(r.out);
-    return std::array<double, 3>{j["dx"].get<double>(), j["grading"].get<double>(), j["dx-max"].get<double>()};
+    return std::array<double, 3>{j["dx"].get<double>(), j["grading"].get<double>(), j["dx_max"].get<double>()};
   };
   EXPECT_EQ(mesh("--phi 0"), (std::array<double, 3>{1.0 / 12, 1.2, 0.25}));
   // n_x = 4, phi = 0.5: pillars 0.125 wide need dx = 0.0625

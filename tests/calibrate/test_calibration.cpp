@@ -4,6 +4,7 @@
 // the coverage of its 95% interval, the t quantile against tabulated values, robust
 // losses, per-pressure fits, identifiability, and `groove calibrate` on the command line.
 #include <gtest/gtest.h>
+#include <hdf5.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -288,17 +289,33 @@ class CalibrateCli : public Cli {
     return s;
   }
   // A FEM run file as groove simulate writes it, with the closed form's values.
+  // schema 1: the previous layout (no /@schema_version, hyphenated keys); others: the
+  // current layout with that /@schema_version.
   void runFile(const std::string& name, double pext, double phi, double d, double alpha,
-               bool periodic = true, double eta1 = 2.83, const std::string& code = "groove") {
+               bool periodic = true, double eta1 = 2.83, const std::string& code = "groove",
+               long long schema = kRunFileSchema) {
     RunFile f;
     const ReducedModel m = model(pext, phi, d, alpha);
+    const std::string mu_s = schema == 1 ? "mu-s" : "mu_s", mu_k = schema == 1 ? "mu-k" : "mu_k";
     f.parameters = {{"code", code}, {"model", std::string("fem-3d")}, {"pext", pext}, {"phi", phi},
                     {"depth", d}, {"L", 4.0}, {"W", 1.0}, {"H", 1.0}, {"nx", 3LL}, {"E", 1.0},
-                    {"nu", 0.34}, {"rho", 1.0}, {"eta1", eta1}, {"eta2", 2.83}, {"mu-s", 0.38},
-                    {"mu-k", 0.1}, {"vc", 4.81e-4}, {"ve", 2.5e-2 * 2.83e-5}, {"V", 2.83e-5}};
+                    {"nu", 0.34}, {"rho", 1.0}, {"eta1", eta1}, {"eta2", 2.83}, {mu_s, 0.38},
+                    {mu_k, 0.1}, {"vc", 4.81e-4}, {"ve", 2.5e-2 * 2.83e-5}, {"V", 2.83e-5}};
     f.summary = {{"mu_M", m.muM()}, {"S_c", m.Sc()}, {"periodic", (long long)periodic},
                  {"cycles", 4LL}};
-    f.write((dir_ / name).string());
+    const std::string path = (dir_ / name).string();
+    f.write(path);
+    if (schema == kRunFileSchema) return;
+    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(file, 0);
+    if (schema == 1) {
+      EXPECT_GE(H5Adelete(file, "schema_version"), 0);
+    } else {
+      const hid_t attr = H5Aopen(file, "schema_version", H5P_DEFAULT);
+      EXPECT_GE(H5Awrite(attr, H5T_NATIVE_LLONG, &schema), 0);
+      H5Aclose(attr);
+    }
+    H5Fclose(file);
   }
 };
 }  // namespace
@@ -353,6 +370,34 @@ TEST_F(CalibrateCli, RunFilesGiveAlphaAndSkipNonPeriodicOnes) {
   r = run(names + "soft.h5 --out a.json");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("mix materials"), std::string::npos) << r.err;
+  EXPECT_TRUE(noOutput());
+}
+
+TEST_F(CalibrateCli, ReadsSchemaVersionOneAndRefusesUnknownVersions) {
+  // The previous layout: the same alpha as from the current one.
+  std::string old_names, new_names;
+  int k = 0;
+  for (double pext : {0.003, 0.006})
+    for (double phi : {0.25, 0.5}) {
+      const std::string n = "r" + std::to_string(k++);
+      runFile(n + "v1.h5", pext, phi, 0.5, 0.25, true, 2.83, "groove", 1);
+      runFile(n + "v2.h5", pext, phi, 0.5, 0.25);
+      old_names += n + "v1.h5 ";
+      new_names += n + "v2.h5 ";
+    }
+  Result r1 = run(old_names + "--out a.json --json");
+  ASSERT_EQ(r1.status, 0) << r1.err;
+  fs::remove(dir_ / "a.json");
+  Result r2 = run(new_names + "--out a.json --json");
+  ASSERT_EQ(r2.status, 0) << r2.err;
+  EXPECT_EQ(nlohmann::json::parse(r1.out)["alpha"], nlohmann::json::parse(r2.out)["alpha"]);
+  fs::remove(dir_ / "a.json");
+  // A later layout is refused by name, with nothing written.
+  runFile("future.h5", 0.003, 0.75, 0.5, 0.25, true, 2.83, "groove", 3);
+  const Result r3 = run(new_names + "future.h5 --out a.json");
+  EXPECT_EQ(r3.status, 2);
+  EXPECT_NE(r3.err.find("'future.h5': has run-file schema version 3; this groove reads version 2"),
+            std::string::npos) << r3.err;
   EXPECT_TRUE(noOutput());
 }
 

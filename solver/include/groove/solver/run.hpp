@@ -52,6 +52,8 @@ struct RunSpec {
   const StateArchive* resume = nullptr;
   std::function<void(const StateArchive&, const std::string& path)> check_resume;
   AttributeMap parameters; ///< the resolved inputs, recorded in /parameters and every checkpoint
+  UnitMap parameter_units; ///< /parameters/units of the run file
+  bool mirror_output = false; ///< a half model's run file holds the mirrored whole block
   int threads = 0;         ///< OpenMP threads for the run (0: the caller's count)
 };
 
