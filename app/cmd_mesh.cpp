@@ -40,7 +40,7 @@ class MeshCommand : public Command {
     validate(g, opt_);
     const MshVersion v = parseMshVersion(version_);
     if (reg_->writeConfigRequested()) {
-      reg_->writeConfig(alternativeInputs(*reg_));
+      reg_->writeConfig();
       return 0;
     }
     checkOutputPath(out_);

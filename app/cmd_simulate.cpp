@@ -321,7 +321,7 @@ int SimulateCommand::run() {
   const AttributeMap resolved = resolve();
   applyThreads(threads_);
   if (reg_->writeConfigRequested()) {
-    reg_->writeConfig(alternativeInputs(*reg_));
+    reg_->writeConfig();
     return 0;
   }
   if (check_) {

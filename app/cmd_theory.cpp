@@ -87,7 +87,7 @@ class TheoryCommand : public Command {
       require("out", out_.empty(), "--out needs --simulate");
     }
     if (reg_->writeConfigRequested()) {
-      reg_->writeConfig(alternativeInputs(*reg_));
+      reg_->writeConfig();
       return 0;
     }
 

@@ -83,10 +83,6 @@ void addBlockParameters(ParamRegistry& reg, Loading& l, DesignInput& d, Material
   addFriction(reg, f);
 }
 
-std::set<std::string> alternativeInputs(const ParamRegistry& reg) {
-  return {reg.given("groove-width") ? "phi" : "groove-width"};
-}
-
 void requireWritable(const std::string& name, const std::string& path) {
   namespace fs = std::filesystem;
   require(name, !path.empty(), "must be a file path");

@@ -30,9 +30,6 @@ void addDesign(ParamRegistry& reg, DesignInput& d);
 /// The groups every physics subcommand takes, in --help order: loading, design,
 /// material, friction.
 void addBlockParameters(ParamRegistry& reg, Loading& l, DesignInput& d, Material& m, Friction& f);
-/// The inputs --write-config writes as comments: of phi and groove-width (one or the
-/// other), the one not given.
-std::set<std::string> alternativeInputs(const ParamRegistry& reg);
 
 /// Throws ParameterError(name) unless `path` can be created (its directory
 /// exists and is writable). Creates nothing.

@@ -64,7 +64,7 @@ CLI::Option* ParamRegistry::add(const std::string& section, const std::string& n
                 ->type_name("FLOAT")
                 ->check(finiteNumber(name))
                 ->group(section);
-  entries_.push_back({section, name, value, o, unit});
+  entries_.push_back({section, name, value, o, unit, *value});
   return o;
 }
 
@@ -75,21 +75,21 @@ CLI::Option* ParamRegistry::add(const std::string& section, const std::string& n
                 ->type_name("INT")
                 ->check(nonEmpty(name))
                 ->group(section);
-  entries_.push_back({section, name, value, o});
+  entries_.push_back({section, name, value, o, "", (long long)*value});
   return o;
 }
 
 CLI::Option* ParamRegistry::add(const std::string& section, const std::string& name,
                                 std::string* value, const std::string& help) {
   auto* o = cmd_.add_option("--" + name, *value, help)->capture_default_str()->group(section);
-  entries_.push_back({section, name, value, o});
+  entries_.push_back({section, name, value, o, "", *value});
   return o;
 }
 
 CLI::Option* ParamRegistry::addFlag(const std::string& section, const std::string& name,
                                     bool* value, const std::string& help) {
   auto* o = cmd_.add_flag("--" + name, *value, help)->group(section);
-  entries_.push_back({section, name, value, o});
+  entries_.push_back({section, name, value, o, "", (long long)*value});
   return o;
 }
 
@@ -111,6 +111,7 @@ ParamRegistry::Entry* ParamRegistry::find(const std::string& key) {
 }
 
 bool ParamRegistry::given(const std::string& name) const {
+  asked_.insert(name);
   for (const auto& e : entries_)
     if (e.name == name) return e.option->count() > 0 || e.from_config;
   return false;
@@ -284,6 +285,7 @@ void ParamRegistry::writeConfig(const std::set<std::string>& commented) const {
   std::ostringstream out;
   out << "# groove " << cmd_.get_name() << " parameters (read with --config FILE.toml; flags override it).\n"
       << "# Units are consistent and user-chosen; [-] is dimensionless.\n";
+  const Values now = values();
   std::vector<std::string> sections;
   for (const auto& e : entries_)
     if (std::find(sections.begin(), sections.end(), e.section) == sections.end()) sections.push_back(e.section);
@@ -300,8 +302,9 @@ void ParamRegistry::writeConfig(const std::set<std::string>& commented) const {
             else return std::to_string(*p);
           },
           e.target);
+      const bool unset = asked_.count(e.name) && !given(e.name) && now.at(e.name) == e.initial;
       out << "# " << e.option->get_description() << "\n"
-          << (commented.count(e.name) ? "# " : "") << e.name << " = " << value << "\n";
+          << (unset || commented.count(e.name) ? "# " : "") << e.name << " = " << value << "\n";
     }
   }
   namespace fs = std::filesystem;

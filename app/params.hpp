@@ -43,8 +43,10 @@ class ParamRegistry {
   /// True when --write-config was given.
   bool writeConfigRequested() const { return !write_config_path_.empty(); }
   /// Writes --write-config's TOML: every parameter with its current value in the table
-  /// of its group, each after a comment with its help (unit, allowed range); the
-  /// entries named in `commented` as comments (inputs that exclude one another).
+  /// of its group, each after a comment with its help (unit, allowed range). An input
+  /// whose presence the command asked about (given()) and that was neither given nor
+  /// changed is written as a comment (groove-width against phi, theory's target-mu:
+  /// the file read back must not give it), and so are those named in `commented`.
   /// Throws ParameterError("write-config") when the file cannot be written.
   void writeConfig(const std::set<std::string>& commented = {}) const;
   /// The unit of every real-valued parameter, by name ("-": dimensionless).
@@ -56,12 +58,14 @@ class ParamRegistry {
     std::variant<double*, int*, std::string*, bool*> target;
     CLI::Option* option;
     std::string unit;
+    std::variant<double, long long, std::string> initial;  ///< the default, as added
     bool from_config = false;  ///< set by the config file or adopted from a checkpoint
   };
   Entry* find(const std::string& key);
   CLI::App& cmd_;
   std::vector<Entry> entries_;
   std::string config_path_, write_config_path_;
+  mutable std::set<std::string> asked_;  ///< the names given() was asked about
 };
 
 }  // namespace groove::app

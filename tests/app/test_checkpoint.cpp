@@ -120,6 +120,33 @@ TEST_F(Cli, SigtermWritesACheckpointAndStops) {
   EXPECT_LE(std::abs(mu - mu_ref), 1e-10 * mu_ref);
 }
 
+TEST_F(Cli, ResumeAloneTakesEveryInputFromTheCheckpoint) {
+  const Result ref = run(kRun + " --out ref.h5");
+  ASSERT_EQ(ref.status, 0) << ref.err;
+  const pid_t pid = spawn(dir_, kBase + " --checkpoint-every 0 --out run.h5");
+  waitUntilStepping(dir_, 150);
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_EQ(WEXITSTATUS(status), 128 + SIGINT) << "the run finished before SIGINT came";
+  // A flag given must still be the checkpoint's; one that is changes nothing.
+  const Result other = run("simulate --resume run.h5 --depth 0.25");
+  EXPECT_EQ(other.status, 2);
+  EXPECT_NE(other.err.find("depth"), std::string::npos) << other.err;
+  EXPECT_FALSE(fs::exists(dir_ / "run.h5"));
+  const Result resumed = run("simulate --resume run.h5");
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("resuming"), std::string::npos) << resumed.err;
+  const double mu_ref = summary(dir_ / "ref.h5", "mu_M"), mu = summary(dir_ / "run.h5", "mu_M");
+  ASSERT_TRUE(std::isfinite(mu_ref));
+  EXPECT_EQ(mu, mu_ref) << "the run never stopped: every digit";
+  // The report's digits too (the wall time aside).
+  EXPECT_EQ(ref.out.substr(ref.out.find("cycles")), resumed.out.substr(resumed.out.find("cycles")));
+  for (const char* p : {"phi", "depth", "nx", "dx", "cycles"})
+    EXPECT_EQ(groove::readAttribute((dir_ / "ref.h5").string(), "/parameters", p),
+              groove::readAttribute((dir_ / "run.h5").string(), "/parameters", p)) << p;
+}
+
 TEST_F(Cli, ResumeRefusesAnotherRunsInputs) {
   const pid_t pid = spawn(dir_, kBase + " --checkpoint-every 0 --out run.h5");
   waitUntilStepping(dir_, 150);

@@ -254,5 +254,6 @@ INSTANTIATE_TEST_SUITE_P(
                       Bad{"simulate --no-periodic-stop --out r.h5", "cycles"},
                       Bad{"simulate --nu 0.6 --out r.h5", "nu"},
                       Bad{"simulate --mu-k 0.4 --out r.h5", "mu-s"},
+                      Bad{"simulate --full --mirror-output --out r.h5", "mirror-output"},
                       Bad{"simulate --out /nonexistent-dir/r.h5", "out"}),
     [](const auto& info) { return "case" + std::to_string(info.index); });
