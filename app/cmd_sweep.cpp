@@ -172,7 +172,12 @@ class SweepCommand : public Command {
  public:
   void setup(CLI::App& cmd) override {
     cmd.add_option("--config", config_, "SWEEP.toml: [sweep], [base], and [grid] | [[case]] | [lhs]")
-        ->required();
+        ->type_name("SWEEP.toml");
+    cmd.add_option("--write-config", write_config_,
+                   "write the sweep file (--config's, or an example grid) with its [base] spelled out: "
+                   "every simulate parameter with its help and unit, the ones set as values, the "
+                   "others as commented defaults; and exit without running")
+        ->type_name("FILE.toml");
     cmd.add_option("--out", out_, "output directory (overrides sweep.out)");
     cmd.add_flag("--dry-run", dry_, "list the cases and their cache state, run nothing");
     cmd.add_option("--shard", shard_,
@@ -187,6 +192,11 @@ class SweepCommand : public Command {
   }
 
   int run() override {
+    require("config", !config_.empty() || !write_config_.empty(), "--config SWEEP.toml is required");
+    if (!write_config_.empty()) {
+      writeTemplate();
+      return 0;
+    }
     applyThreads(threads_);
     // SIGINT / SIGTERM: every running case stops with its checkpoint, no new case
     // starts, and the same command continues the sweep (on every rank under MPI).
@@ -307,6 +317,35 @@ class SweepCommand : public Command {
   }
 
  private:
+  // sweep --write-config: [sweep] with its values, [base] spelled out (baseTemplate),
+  // and the file's [grid], [[case]] or [lhs] as they are (an example grid without a file).
+  void writeTemplate() const {
+    Sweep s;
+    toml::table t;
+    if (!config_.empty()) {
+      s = readSweep(config_);  // validated first: a bad file writes nothing
+      t = toml::parse_file(config_);
+    }
+    if (!out_.empty()) s.out = out_;
+    CaseInputs base;
+    if (auto* b = t["base"].as_table())
+      for (const auto& [k, v] : *b) base[std::string(k.str())] = valueText(v, "base." + std::string(k.str()));
+    std::ostringstream o;
+    const toml::table sweep{{"sweep", toml::table{{"mode", s.mode}, {"out", s.out}, {"samples", s.samples},
+                                                  {"seed", s.seed}}}};
+    o << "# groove sweep file (read with groove sweep --config FILE.toml).\n"
+      << "# Units are consistent and user-chosen; [-] is dimensionless.\n\n"
+      << "# mode: grid, list or lhs; out: the output directory; samples, seed: lhs only\n"
+      << toml::toml_formatter{sweep} << "\n\n# simulate parameters shared by every case\n[base]\n"
+      << baseTemplate(base) << "\n";
+    toml::table rest;
+    for (const char* k : {"grid", "case", "lhs"})
+      if (t.contains(k)) rest.insert(k, *t.get(k));
+    if (rest.empty()) o << "# the values to sweep: the cartesian product of these lists\n[grid]\nphi = [0.0, 0.5]\n";
+    else o << toml::toml_formatter{rest} << "\n";
+    writeTextFile(write_config_, o.str(), "write-config");
+  }
+
   static nlohmann::json nan2null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 #ifdef GROOVE_HAVE_MPI
@@ -435,7 +474,7 @@ class SweepCommand : public Command {
     return v;
   }
 
-  std::string config_, out_, shard_;
+  std::string config_, out_, shard_, write_config_;
   int jobs_ = 0, threads_ = 0;
   bool dry_ = false, json_ = false;
 };

@@ -280,8 +280,20 @@ std::string tomlReal(double x) {
 }
 }  // namespace
 
+std::string ParamRegistry::entryText(const Entry& e, bool commented) const {
+  const std::string value = std::visit(
+      [](auto* p) -> std::string {
+        using T = std::remove_pointer_t<decltype(p)>;
+        if constexpr (std::is_same_v<T, double>) return tomlReal(*p);
+        else if constexpr (std::is_same_v<T, std::string>) return tomlString(*p);
+        else if constexpr (std::is_same_v<T, bool>) return *p ? "true" : "false";
+        else return std::to_string(*p);
+      },
+      e.target);
+  return "# " + e.option->get_description() + "\n" + (commented ? "# " : "") + e.name + " = " + value + "\n";
+}
+
 void ParamRegistry::writeConfig(const std::set<std::string>& commented) const {
-  const std::string& path = write_config_path_;
   std::ostringstream out;
   out << "# groove " << cmd_.get_name() << " parameters (read with --config FILE.toml; flags override it).\n"
       << "# Units are consistent and user-chosen; [-] is dimensionless.\n";
@@ -293,34 +305,39 @@ void ParamRegistry::writeConfig(const std::set<std::string>& commented) const {
     out << "\n[" << section << "]\n";
     for (const auto& e : entries_) {
       if (e.section != section) continue;
-      const std::string value = std::visit(
-          [](auto* p) -> std::string {
-            using T = std::remove_pointer_t<decltype(p)>;
-            if constexpr (std::is_same_v<T, double>) return tomlReal(*p);
-            else if constexpr (std::is_same_v<T, std::string>) return tomlString(*p);
-            else if constexpr (std::is_same_v<T, bool>) return *p ? "true" : "false";
-            else return std::to_string(*p);
-          },
-          e.target);
       const bool unset = asked_.count(e.name) && !given(e.name) && now.at(e.name) == e.initial;
-      out << "# " << e.option->get_description() << "\n"
-          << (unset || commented.count(e.name) ? "# " : "") << e.name << " = " << value << "\n";
+      out << entryText(e, unset || commented.count(e.name));
     }
   }
+  writeTextFile(write_config_path_, out.str(), "write-config");
+}
+
+std::string ParamRegistry::flatConfigText(const std::set<std::string>& active,
+                                          const std::set<std::string>& skip) const {
+  std::string out, section;
+  for (const auto& e : entries_) {
+    if (skip.count(e.name)) continue;
+    if (e.section != section) out += "# -- " + (section = e.section) + " --\n";
+    out += entryText(e, !active.count(e.name));
+  }
+  return out;
+}
+
+void writeTextFile(const std::string& path, const std::string& text, const std::string& parameter) {
   namespace fs = std::filesystem;
   const fs::path target(path), dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   const std::string tmp = path + ".part";
   bool ok = fs::is_directory(dir) && !fs::is_directory(target);
   if (ok) {
     std::ofstream f(tmp);
-    f << out.str();
+    f << text;
     f.close();
     ok = bool(f);
   }
   if (!ok) {
     std::error_code ec;
     fs::remove(tmp, ec);
-    throw ParameterError("write-config", "parameter 'write-config': cannot write '" + path + "'");
+    throw ParameterError(parameter, "parameter '" + parameter + "': cannot write '" + path + "'");
   }
   fs::rename(tmp, target);
 }

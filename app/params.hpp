@@ -13,6 +13,10 @@
 
 namespace groove::app {
 
+/// Writes text to path atomically (a temporary name, then renamed); throws
+/// ParameterError(parameter) when it cannot.
+void writeTextFile(const std::string& path, const std::string& text, const std::string& parameter);
+
 class ParamRegistry {
  public:
   explicit ParamRegistry(CLI::App& cmd) : cmd_(cmd) {}
@@ -49,6 +53,9 @@ class ParamRegistry {
   /// the file read back must not give it), and so are those named in `commented`.
   /// Throws ParameterError("write-config") when the file cannot be written.
   void writeConfig(const std::set<std::string>& commented = {}) const;
+  /// One flat list for a sweep's [base]: every parameter but those in `skip`, after its
+  /// help; the ones in `active` with their values, the others as commented defaults.
+  std::string flatConfigText(const std::set<std::string>& active, const std::set<std::string>& skip) const;
   /// The unit of every real-valued parameter, by name ("-": dimensionless).
   std::map<std::string, std::string> units() const;
 
@@ -62,6 +69,7 @@ class ParamRegistry {
     bool from_config = false;  ///< set by the config file or adopted from a checkpoint
   };
   Entry* find(const std::string& key);
+  std::string entryText(const Entry& e, bool commented) const;
   CLI::App& cmd_;
   std::vector<Entry> entries_;
   std::string config_path_, write_config_path_;

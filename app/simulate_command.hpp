@@ -28,6 +28,7 @@ class SimulateCommand : public Command {
   static bool whereNotWhat(const std::string& key);
   /// /parameters/units of a simulate run (the sweep index's columns).
   static UnitMap units();
+  const ParamRegistry& registry() const { return *reg_; }
 
  private:
   void validateAll();

@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -59,9 +60,11 @@ std::unique_ptr<SimulateCommand> parsedSimulate(CLI::App& app, const CaseInputs&
   std::vector<std::string> args;
   for (const auto& [k, v] : c) {
     if (k == "label") continue;  // the index's name for the case, not an input
-    if (v == "true") { args.push_back("--" + k); continue; }
+    std::string flag = "--" + k;
+    std::replace(flag.begin(), flag.end(), '_', '-');  // mu_s and mu-s, as in --config files
+    if (v == "true") { args.push_back(flag); continue; }
     if (v == "false") continue;
-    args.push_back("--" + k);
+    args.push_back(flag);
     args.push_back(v);
   }
   if (!out.empty()) { args.push_back("--out"); args.push_back(out); }
@@ -76,6 +79,18 @@ std::unique_ptr<SimulateCommand> parsedSimulate(CLI::App& app, const CaseInputs&
   return cmd;
 }
 }  // namespace
+
+std::string baseTemplate(const CaseInputs& base) {
+  CLI::App app;
+  auto cmd = parsedSimulate(app, base, "");
+  std::set<std::string> active;
+  for (const auto& kv : base) {
+    std::string k = kv.first;
+    std::replace(k.begin(), k.end(), '_', '-');
+    active.insert(k);
+  }
+  return cmd->registry().flatConfigText(active, {"out", "json", "resume", "checkpoint", "check"});
+}
 
 RunCache::RunCache(std::string dir) : dir_(std::move(dir)) {}
 

@@ -48,5 +48,9 @@ class RunCache {
 /// output path, plus the code version.
 std::string canonicalInputs(const AttributeMap& resolved);
 std::string fnv1a64(const std::string& text);
+/// A sweep's [base] spelled out for sweep --write-config: every simulate parameter with
+/// its help and unit; those `base` sets as values, the others as commented defaults
+/// (defaults such as the mesh are resolved per case, from its phi).
+std::string baseTemplate(const CaseInputs& base);
 
 }  // namespace groove::app

@@ -51,6 +51,26 @@ int count(const std::string& text, const std::string& word) {
 }
 }  // namespace
 
+TEST_F(Cli, SweepWriteConfigSpellsOutTheBaseAndReadsBackAsTheSameCases) {
+  write("sw.toml", kSweep);
+  const Result w = run("sweep --config sw.toml --write-config t.toml");
+  ASSERT_EQ(w.status, 0) << w.err;
+  EXPECT_FALSE(fs::exists(dir_ / "sw")) << "--write-config runs nothing";
+  const std::string t = slurp((dir_ / "t.toml").string());
+  // the base's values set, every other simulate parameter as a commented default
+  for (const char* line : {"\nL = 1.0\n", "\ndx = 0.25\n", "\nu-max = 0.1\n", "\n# mu-k = 0.1\n",
+                           "\n# grading = 1.0\n", "\n# mirror-output = false\n", "[grid]"})
+    EXPECT_NE(t.find(line), std::string::npos) << line << " missing:\n" << t;
+  EXPECT_EQ(t.find("\nout = \"\""), std::string::npos) << "the sweep sets out per case";
+  const Result a = run("sweep --config sw.toml --dry-run"), b = run("sweep --config t.toml --dry-run");
+  ASSERT_EQ(b.status, 0) << b.err << t;
+  EXPECT_EQ(a.out, b.out);
+  EXPECT_EQ(count(a.out, "to run"), 4) << a.out;
+  // without a file: an example that is a sweep
+  ASSERT_EQ(run("sweep --write-config e.toml").status, 0);
+  EXPECT_EQ(run("sweep --config e.toml --dry-run").status, 0);
+}
+
 TEST_F(Cli, SweepRunsTheGridAndWritesAnIndex) {
   write("sw.toml", kSweep);
   const Result r = run("sweep --config sw.toml");
