@@ -150,7 +150,8 @@ void SimulateCommand::setup(CLI::App& cmd) {
         "implicit: factorizations kept in memory (fewer where --memory-limit needs it)");
   r.add("integrator", "face-solver", &implicit_.face_solver,
         "implicit: the contact-face method: dense (chord Newton on a dense LU), krylov (Newton "
-        "with GMRES, the dense LU its preconditioner), or auto (krylov from 1000 face unknowns on)");
+        "with GMRES, the dense LU its preconditioner), or auto (the fastest measured for the face size: "
+        "dense so far)");
   r.add("integrator", "memory-limit", &implicit_.memory_limit_mb,
         "implicit: memory the run may use; its factor cache is cut to fit, and a run that cannot "
         "fit is refused before its first step (0: 85% of what the machine has free)", "MB");

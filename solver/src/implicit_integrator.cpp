@@ -49,8 +49,7 @@ ImplicitIntegrator::ImplicitIntegrator(const BlockModel& block, const Relaxation
     if (relaxed.state[i] == ContactState::Open) gap_[i] = Gap::Open;
   dofs_ = std::make_unique<detail::FaceDofs>(block);
   dofs_->classify(gap_);
-  if (opt_.face_solver == "auto")
-    opt_.face_solver = dofs_->unknowns() >= ImplicitOptions::kKrylovFaceUnknowns ? "krylov" : "dense";
+  if (opt_.face_solver == "auto") opt_.face_solver = "dense";  // (see ImplicitOptions::face_solver)
   cache_ = std::make_unique<detail::FactorCache>(K_, C_, M_, *dofs_, opt_, stats_);
   h_ = h_ref_ = opt_.dt_initial;
   planMemory();

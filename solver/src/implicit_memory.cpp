@@ -1,8 +1,10 @@
 // ImplicitIntegrator's memory plan: before the first step, from the symbolic
 // analysis (the factor's fill is known before any value is computed), what the
 // run will hold with a full factor cache; the cache is cut to what fits, and a run
-// that cannot keep two factorizations (the least with which the step-size ladder
-// still works) is refused at once, not twenty minutes into its first step.
+// that cannot keep two factorizations (with one, a run refactorizes at nearly
+// every step; only a cache of one asked for is let be) is refused at once, not
+// twenty minutes into its first step.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -33,7 +35,7 @@ void ImplicitIntegrator::planMemory() {
   const double room = p.limit_mb - p.base_mb - p.transient_mb;
   const double fits = room > 0 ? std::floor(room / p.factor_mb) : 0.0;
   p.cache = int(std::min<double>(opt_.cache, fits));
-  if (p.cache < least) {
+  if (p.cache < std::min(least, opt_.cache)) {  // (a cache of one asked for is allowed)
     char msg[640];
     std::snprintf(msg, sizeof msg,
                   "parameter 'memory-limit': this run needs at least %.0f MB (%.0f MB for the mesh and "

@@ -56,10 +56,11 @@ struct ImplicitOptions {
   bool single_solves = true;
   /// The contact-face method: dense (chord Newton on a dense LU, refreshed when it
   /// stops paying), krylov (Newton with GMRES on the exact Jacobian, the dense LU
-  /// its preconditioner, refreshed when GMRES stalls), or auto: krylov from
-  /// kKrylovFaceUnknowns face unknowns on, where it was measured faster.
+  /// its preconditioner, refreshed when GMRES stalls), or auto: the one measured
+  /// fastest for the face's size, dense at every size so far (krylov refreshes a
+  /// third as often but its matrix-vector products, memory-bound, cost more: face
+  /// Newton 140 s against 109 s over z-graded H/24's first 300 steps).
   std::string face_solver = "auto";
-  static constexpr int kKrylovFaceUnknowns = 1000;
   double memory_limit_mb = 0;  ///< what the run may hold; 0: 85% of what the machine has free
   void validate() const;
 };
