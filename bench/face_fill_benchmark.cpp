@@ -18,35 +18,12 @@
 #include "groove/geometry/generator.hpp"
 #include "groove/solver/block.hpp"
 #include "groove/solver/schur_factor.hpp"
+#include "bench_util.hpp"
 #include "iteration_matrix.hpp"
 
 using namespace groove;
 using SpMat = Eigen::SparseMatrix<double>;
 
-namespace {
-double seconds(const std::function<void()>& f, int reps) {
-  std::vector<double> t;
-  for (int r = 0; r < reps; ++r) {
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
-}
-
-SpMat sub(const SpMat& A, const std::vector<int>& map, int n) {
-  std::vector<Eigen::Triplet<double>> t;
-  for (int c = 0; c < A.outerSize(); ++c) {
-    if (map[c] < 0) continue;
-    for (SpMat::InnerIterator it(A, c); it; ++it)
-      if (map[it.row()] >= 0) t.emplace_back(map[it.row()], map[c], it.value());
-  }
-  SpMat B(n, n);
-  B.setFromTriplets(t.begin(), t.end());
-  return B;
-}
-}  // namespace
 
 int main(int argc, char** argv) {
   std::vector<int> divs;
@@ -77,7 +54,7 @@ int main(int argc, char** argv) {
       if (b.constraintMask()[i] == DofConstraint::Free && !face[i]) bmap[i] = tmap[i] = nb++;
     for (int i = 0; i < n; ++i)
       if (b.constraintMask()[i] == DofConstraint::Free && face[i]) tmap[i] = nb + nt++;
-    const SpMat Abb = sub(A, bmap, nb), Aall = sub(A, tmap, nb + nt);
+    const SpMat Abb = sub(A, bmap, nb, bmap, nb), Aall = sub(A, tmap, nb + nt, tmap, nb + nt);
     const Eigen::VectorXd r = Eigen::VectorXd::Random(nb);
 
     Eigen::CholmodSupernodalLLT<SpMat> chol;

@@ -22,34 +22,12 @@
 #include "groove/geometry/parameter.hpp"
 #include "groove/solver/block.hpp"
 #include "groove/solver/schur_factor.hpp"
+#include "bench_util.hpp"
 #include "iteration_matrix.hpp"
 
 using namespace groove;
 using SpMat = Eigen::SparseMatrix<double>;
 
-namespace {
-double seconds(const std::function<void()>& f, int reps = 3) {
-  std::vector<double> t;
-  for (int r = 0; r < reps; ++r) {
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
-}
-SpMat sub(const SpMat& A, const std::vector<int>& rmap, int nr, const std::vector<int>& cmap, int nc) {
-  std::vector<Eigen::Triplet<double>> t;
-  for (int c = 0; c < A.outerSize(); ++c) {
-    if (cmap[c] < 0) continue;
-    for (SpMat::InnerIterator it(A, c); it; ++it)
-      if (rmap[it.row()] >= 0) t.emplace_back(rmap[it.row()], cmap[c], it.value());
-  }
-  SpMat B(nr, nc);
-  B.setFromTriplets(t.begin(), t.end());
-  return B;
-}
-}  // namespace
 
 int main(int argc, char** argv) {
   std::vector<int> divs;

@@ -32,9 +32,8 @@ class DenseFaceSystem : public FaceSystem {
  protected:
   // Assembled straight into the LU's single-precision storage, in one pass over S.
   void factorize(const FaceDofs& dofs, const FrictionLinearization& lin, double d) override {
-    const int nx = dofs.unknowns(), nn = dofs.nodes();
+    const int nx = dofs.unknowns();
     const auto& gz_row = dofs.gz_row;
-    const auto& tslot = dofs.tslot;
     Eigen::MatrixXf& J = lu_.matrix();
     J.resize(nx, nx);
     for (int b = 0; b < nx; ++b) {
@@ -46,18 +45,11 @@ class DenseFaceSystem : public FaceSystem {
         Jb[a] = float(g < 0 ? Sb[a] : Sb[a] - lin.w[a] * Gb[g]);
       }
     }
-    for (int i = 0; i < nn; ++i)
-      for (int k = 0; k < 2; ++k) {
-        const int a = tslot[2 * i + k];
-        if (a < 0) continue;
-        for (int l = 0; l < 2; ++l) {
-          const int b = tslot[2 * i + l];
-          if (b < 0) continue;
-          const int g = gz_row[a];
-          const double Jab = (g < 0 ? S_(a, b) : S_(a, b) - lin.w[a] * Gz_(g, b)) - d * lin.J[i](k, l);
-          J(a, b) = float(Jab);
-        }
-      }
+    dofs.forEachFrictionBlock([&](int i, int k, int l, int a, int b) {
+      const int g = gz_row[a];
+      const double Jab = (g < 0 ? S_(a, b) : S_(a, b) - lin.w[a] * Gz_(g, b)) - d * lin.J[i](k, l);
+      J(a, b) = float(Jab);
+    });
     lu_.factorize();
   }
 

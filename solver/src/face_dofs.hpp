@@ -34,6 +34,18 @@ class FaceDofs {
   std::string key;          ///< the contact state as a string: the face system changes with it
 
   int unknowns() const { return int(xface.size()); }
+  /// f(node, k, l, a, b) for every pair (k, l) of a contact node's tangential unknowns
+  /// a and b: where the friction's 2x2 blocks sit in the face Jacobian.
+  template <class F>
+  void forEachFrictionBlock(F&& f) const {
+    for (int i = 0; i < nodes(); ++i)
+      for (int k = 0; k < 2; ++k) {
+        const int a = tslot[2 * i + k];
+        if (a < 0) continue;
+        for (int l = 0; l < 2; ++l)
+          if (const int b = tslot[2 * i + l]; b >= 0) f(i, k, l, a, b);
+      }
+  }
   int nodes() const { return int(zface.size()); }
   bool open(int node) const { return gap[node] == Gap::Open; }
 

@@ -80,9 +80,7 @@ bool FaceNewton::slowChord(double ratio2, double togo, int n) const {
 // last factorization; false when GMRES does not converge (a new one is due).
 bool FaceNewton::krylovStep(const FaceSystem& sys, double d, const FrictionLinearization& lin,
                             const Eigen::VectorXd& res, Eigen::VectorXd& dx) {
-  const auto& tslot = dofs_.tslot;
   const auto& gz_row = dofs_.gz_row;
-  const int nn = dofs_.nodes();
   Eigen::VectorXd Gv;
   auto jacobian = [&](const Eigen::VectorXd& v) {
     Eigen::VectorXd Jv;
@@ -90,15 +88,8 @@ bool FaceNewton::krylovStep(const FaceSystem& sys, double d, const FrictionLinea
     sys.applyGz(v, Gv);
     for (Eigen::Index a = 0; a < v.size(); ++a)
       if (gz_row[a] >= 0) Jv[a] -= lin.w[a] * Gv[gz_row[a]];
-    for (int i = 0; i < nn; ++i)
-      for (int k = 0; k < 2; ++k) {
-        const int a = tslot[2 * i + k];
-        if (a < 0) continue;
-        for (int l = 0; l < 2; ++l) {
-          const int b = tslot[2 * i + l];
-          if (b >= 0) Jv[a] -= d * lin.J[i](k, l) * v[b];
-        }
-      }
+    dofs_.forEachFrictionBlock(
+        [&](int i, int k, int l, int a, int b) { Jv[a] -= d * lin.J[i](k, l) * v[b]; });
     return Jv;
   };
   auto precondition = [&](const Eigen::VectorXd& v) { return sys.solve(v); };
