@@ -73,6 +73,12 @@ void CaseProgress::Observer::start(int mesh, const RunSpec& spec) {
   l.start = std::chrono::steady_clock::now();
 }
 
+void CaseProgress::Observer::message(int mesh, const std::string& text) {
+  if (owner_.quiet_ || !verboseLog()) return;
+  std::lock_guard<std::mutex> lock(owner_.mutex_);
+  logDetail("%s: %s%s: %s", owner_.job_.c_str(), label_.c_str(), mesh == 0 ? "" : " (error mesh)", text.c_str());
+}
+
 void CaseProgress::Observer::warning(int, const std::string& text) {
   std::lock_guard<std::mutex> lock(owner_.mutex_);
   logLine("%s: warning: %s: %s", owner_.job_.c_str(), label_.c_str(), text.c_str());

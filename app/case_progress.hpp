@@ -25,6 +25,8 @@ class CaseProgress {
    public:
     Observer(CaseProgress& owner, std::string label) : owner_(owner), label_(std::move(label)) {}
     void start(int mesh, const RunSpec& spec) override;
+    /// With -v: the case's stage lines (mesh, relaxation, integrator, memory plan).
+    void message(int mesh, const std::string& line) override;
     void warning(int mesh, const std::string& line) override;
     void progress(int mesh, const Sample& s, const StickSlipAnalysis& a, long steps) override;
     bool stopRequested() const override;

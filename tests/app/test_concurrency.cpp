@@ -138,9 +138,12 @@ TEST_F(Cli, OptimizeVerifyFindsTheSameDesignOnAnyThreadCount) {
 TEST_F(Cli, SigintInOptimizeVerifyResumesToTheUninterruptedDesign) {
   const Result ref = run(kVerify + " --threads 2 --cache-dir ref --out ref.json");
   ASSERT_EQ(ref.status, 0) << ref.err;
-  const pid_t pid = spawn(dir_, kVerifyLog + " --threads 2 --cache-dir run --out run.json");
+  // -v: the cases' stage lines; their memory plans come just before their pushes, so a
+  // SIGINT then finds round 1's runs pushing (earlier, under load, it found them
+  // still meshing, with nothing to checkpoint yet).
+  const pid_t pid = spawn(dir_, kVerifyLog + " -v --threads 2 --cache-dir run --out run.json");
   ASSERT_GT(pid, 0);
-  waitFor(dir_, {"evaluation 2:"}, 400);  // round 1's two runs are under way
+  waitFor(dir_, {"memory: about"}, 400);
   kill(pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);
