@@ -11,7 +11,11 @@ function(groove_add_test name)
   if(TARGET groove)
     target_compile_definitions(${name} PRIVATE GROOVE_BINARY="$<TARGET_FILE:groove>")
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # ctest -j runs tests side by side, each on every core: OpenMP threads that spin at
+  # barriers while another process needs the core slowed the explicit integrator's
+  # tests from 6 s to over 300 s; passive waiting keeps them near their own time.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=passive")
 endfunction()
 
 set(GROOVE_TEST_LAYERS geometry solver calibrate optimize app regression)
