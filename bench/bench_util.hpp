@@ -1,9 +1,10 @@
 #pragma once
-// Shared by the benchmarks: the median wall time of repeated calls, and a block of a
-// sparse matrix by index maps.
+// Shared by the benchmarks: the median wall time of repeated calls, a block of a
+// sparse matrix by index maps, the mesh divisions asked for.
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <functional>
 #include <vector>
 
@@ -31,4 +32,11 @@ inline Eigen::SparseMatrix<double> sub(const Eigen::SparseMatrix<double>& A, con
   Eigen::SparseMatrix<double> B(nr, nc);
   B.setFromTriplets(t.begin(), t.end());
   return B;
+}
+
+/// The mesh divisions H/dx named on the command line, or `fallback`.
+inline std::vector<int> divisions(int argc, char** argv, std::vector<int> fallback) {
+  std::vector<int> divs;
+  for (int i = 1; i < argc; ++i) divs.push_back(std::atoi(argv[i]));
+  return divs.empty() ? fallback : divs;
 }

@@ -24,11 +24,8 @@
 using namespace groove;
 using SpMat = Eigen::SparseMatrix<double>;
 
-
 int main(int argc, char** argv) {
-  std::vector<int> divs;
-  for (int i = 1; i < argc; ++i) divs.push_back(std::atoi(argv[i]));
-  if (divs.empty()) divs = {12, 16, 24};
+  const std::vector<int> divs = divisions(argc, argv, {12, 16, 24});
   std::printf("z-graded flat block (grading 1.2 up to H/4), half model; MiB of factor values\n");
   std::printf("%5s %7s %7s %6s | %-30s | %-36s\n", "H/dx", "nodes", "n_b", "n_t",
               "A_bb alone: factor s  MiB  solve s", "face last: factor s  MiB  (S MiB)  solve s");

@@ -28,11 +28,8 @@
 using namespace groove;
 using SpMat = Eigen::SparseMatrix<double>;
 
-
 int main(int argc, char** argv) {
-  std::vector<int> divs;
-  for (int i = 1; i < argc; ++i) divs.push_back(std::atoi(argv[i]));
-  if (divs.empty()) divs = {12, 16, 24};
+  const std::vector<int> divs = divisions(argc, argv, {12, 16, 24});
   std::printf("default design (phi = d = 0.5, n_x = 3), half model; seconds, median of 3\n");
   std::printf("%5s %7s %5s | %-27s | %-27s | %-18s | %-14s\n", "H/dx", "n_b", "n_c",
               "LDLT: factor  S  MiB", "CHOLMOD: factor  S  MiB", "Schur: all  MiB", "PCG solve its");
