@@ -72,9 +72,9 @@ ReducedDynamics::ReducedDynamics(const ReducedModel& model, ReducedDynamicsOptio
   v_ = Eigen::VectorXd::Zero(n_);
   if (opt_.start == ReducedDynamicsOptions::Start::PostSlip) {
     // q_0 holds mu_K everywhere; in the regularised law that is the creep speed
-    // v = ve mu_K / mu_S of the static branch.
+    // v = ve mu_K / mu_e of the static branch.
     for (int i = 0; i < n_; ++i) q_[i] = model_.q0(y_[i]);
-    v_.setConstant(model_.friction().ve * model_.friction().mu_k / model_.friction().mu_s);
+    v_.setConstant(model_.friction().ve * model_.friction().mu_k / law_.muE());
   }
   q_[0] = drive_.displacement(0.0);
   v_[0] = drive_.velocity(0.0);

@@ -24,11 +24,12 @@ std::vector<int> nodesOf(const Mesh& mesh, const char* group) {
 }  // namespace
 
 BlockModel::BlockModel(Mesh mesh, const GrooveDesign& design, const Material& material,
-                       const Friction& friction, const Loading& loading)
+                       const Friction& friction, const Loading& loading,
+                       std::shared_ptr<const FrictionLaw> law)
     : mesh_(std::move(mesh)),
       design_(design),
       loading_(loading),
-      law_(friction),
+      law_(law ? std::move(law) : std::make_shared<VelocityWeakeningLaw>(friction)),
       bulk_(mesh_, material) {
   friction.validate();
   loading.validate();
@@ -67,7 +68,7 @@ Sample BlockModel::observe(double t, double U, double plate_force, const Eigen::
   for (std::size_t i = 0; i < contact_.nodes.size(); ++i) {
     const int n = contact_.nodes[i];
     const double vt = std::hypot(v[3 * n], v[3 * n + 1]);
-    if (law_.slipping(vt)) slip += contact_.area[i];
+    if (law_->slipping(vt)) slip += contact_.area[i];
     vmax = std::max(vmax, vt);
   }
   s.S_tilde = std::min(1.0, slip / contact_.total_area);

@@ -48,6 +48,7 @@ void ExplicitIntegrator::save(StateArchive& a) const {
   a.put("explicit.a", a_);
   a.put("explicit.fz", fz_);
   a.putMatrix("explicit.ft", ft_);
+  if (theta_.size() > 0) a.put("explicit.theta", theta_);
   e_.save(a, "explicit.energy.");
 }
 
@@ -64,6 +65,7 @@ void ExplicitIntegrator::load(const StateArchive& a) {
   a_ = a.vector("explicit.a", a_.size());
   fz_ = a.vector("explicit.fz", fz_.size());
   a.getMatrix("explicit.ft", ft_);
+  if (theta_.size() > 0) theta_ = a.vector("explicit.theta", theta_.size());
   e_.load(a, "explicit.energy.");
 }
 
@@ -81,12 +83,12 @@ StableStep ExplicitIntegrator::stableStep(const BlockModel& block, const Eigen::
   s.damping = gershgorin(block.bulk().viscosity());
   s.omega_max = std::sqrt(w2);
   s.bulk = (std::sqrt(s.damping * s.damping + 4.0 * w2) - s.damping) / w2;
-  const auto& f = block.law().parameters();
+  // The node solve is unique while dt f_z / m times the law's weakening slope stays below 1.
+  const double slope = block.law().weakeningSlope();
   s.friction = std::numeric_limits<double>::infinity();
   for (int i = 0; i < f_z.size(); ++i)
-    if (f_z[i] > 0)
-      s.friction = std::min(s.friction, m[3 * block.contact().nodes[i]] * f.vc /
-                                            ((f.mu_s - f.mu_k) * f_z[i]));
+    if (f_z[i] > 0 && slope > 0)
+      s.friction = std::min(s.friction, m[3 * block.contact().nodes[i]] / (slope * f_z[i]));
   s.dt = safety * std::min(s.bulk, s.friction);
   return s;
 }
@@ -106,6 +108,7 @@ ExplicitIntegrator::ExplicitIntegrator(const BlockModel& block, const Relaxation
   zero_ = v_;
   fz_ = relaxed.f_z;
   ft_ = relaxed.f_t;
+  theta_ = block.law().initialStates(int(block.contact().nodes.size()));
   e_.elastic = block.elasticEnergy(u_);
   e_.initial = e_.elastic;
 }
@@ -138,7 +141,7 @@ void ExplicitIntegrator::step() {
     plate_power += R * v[d];
   }
   const auto& c = block_.contact();
-  const auto& f = block_.law().parameters();
+  const auto& law = block_.law();
   double friction_power = 0, contact_power = 0;
   for (std::size_t i = 0; i < c.nodes.size(); ++i) {
     const int n = c.nodes[i];
@@ -151,13 +154,14 @@ void ExplicitIntegrator::step() {
     contact_power += fz * v[3 * n + 2];
     const Eigen::Vector2d vs(v[3 * n], v[3 * n + 1]);
     const double s_star = vs.norm();
-    const double s = solveFriction(s_star, dt * fz / mi, f).s;
+    const double s = law.solveNode(s_star, dt * fz / mi, law.nodeState(theta_, int(i)));
     const Eigen::Vector2d vt = s_star > 0 ? Eigen::Vector2d(vs * (s / s_star)) : vs;
     const Eigen::Vector2d F = mi * (vt - vs) / dt;  // friction force on the block
     ft_.row(i) = F.transpose();
     v[3 * n] = vt[0];
     v[3 * n + 1] = vt[1];
     friction_power -= F.dot(vt);
+    if (law.stateSize() > 0) law.evolve(law.nodeState(theta_, int(i)), s, dt);
   }
   // 3. Update and account.
   const double r = block_.reportFactor();

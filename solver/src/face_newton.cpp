@@ -8,27 +8,6 @@
 
 namespace groove::detail {
 
-void nodeFriction(const FrictionLaw& law, double fz, const Eigen::Vector2d& v, Eigen::Vector2d& F,
-                  Eigen::Matrix2d& J) {
-  const double s = v.norm();
-  const auto& f = law.parameters();
-  if (fz <= 0) {
-    F.setZero();
-    J.setZero();
-    return;
-  }
-  if (law.branch(s) == FrictionLaw::Branch::Static) {
-    const double c = (f.mu_s - (f.mu_s - f.mu_k) * f.ve / f.vc) * fz / f.ve;
-    F = -c * v;
-    J = -c * Eigen::Matrix2d::Identity();
-    return;
-  }
-  const Eigen::Vector2d e = v / s;
-  const double strength = law.mu(s) * fz, dstrength = law.dmu(s) * fz;
-  F = -strength * e;
-  J = -(dstrength * e * e.transpose() + (strength / s) * (Eigen::Matrix2d::Identity() - e * e.transpose()));
-}
-
 void FaceNewton::normalForces(const FaceSystem& sys, double d, const Eigen::VectorXd& x) {
   sys.applyGz(x, fz_);
   fz_ = *fz0_ + fz_ / d;
@@ -51,7 +30,7 @@ double FaceNewton::residual(const FaceSystem& sys, double d, const Eigen::Vector
     Eigen::Vector2d w, Fi;
     for (int k = 0; k < 2; ++k) w[k] = tslot[2 * i + k] >= 0 ? x[tslot[2 * i + k]] : 0.0;  // symmetry x: 0
     const double fz = std::max(fz_[i], 0.0);
-    nodeFriction(law_, fz, w, Fi, lin.J[i]);
+    law_.traction(fz, w, law_.nodeState(theta_, i), Fi, lin.J[i]);
     for (int k = 0; k < 2; ++k) {
       const int a = tslot[2 * i + k];
       if (a < 0) continue;

@@ -4,9 +4,9 @@
 // by a semismooth chord Newton with a line search: the Newton matrix's
 // factorization is kept across iterations, stages and steps, and refreshed when
 // it stops paying (a failed line search, or a contraction too slow for the
-// iterations still to go). The law is piecewise linear, so with a fresh
-// factorization and the right branches one iteration is exact, and in sticking
-// phases one factorization serves many steps.
+// iterations still to go). For a piecewise linear law (velocity_weakening_law.hpp),
+// with a fresh factorization and the right branches one iteration is exact, and in
+// sticking phases one factorization serves many steps.
 #include <Eigen/Core>
 
 #include "face_system.hpp"
@@ -14,14 +14,6 @@
 #include "groove/solver/implicit_integrator.hpp"
 
 namespace groove::detail {
-
-/// Friction force on a node F(v) (-mu(|v|) f_z v/|v|, with the static branch made
-/// linear up to v_e) and dF/dv. The static branch's slope mu(v_e+) f_z / v_e meets
-/// the weakening branch at v_e, so the stage equations always have a root: the
-/// paper's law jumps down by (mu_S - mu_K) v_e / v_c = 4e-4 there, and a node whose
-/// balance falls in that gap has none (the Newton then fails at every step size).
-void nodeFriction(const FrictionLaw& law, double fz, const Eigen::Vector2d& v, Eigen::Vector2d& F,
-                  Eigen::Matrix2d& J);
 
 struct FaceNewtonOptions {
   double tol;            ///< converged at a full step below tol (V + max|x|)
@@ -38,8 +30,11 @@ struct FaceNewtonOptions {
 
 class FaceNewton {
  public:
-  FaceNewton(const FaceDofs& dofs, const FrictionLaw& law, FaceNewtonOptions opt, ImplicitStats& stats)
-      : dofs_(dofs), law_(law), opt_(opt), stats_(stats) {}
+  /// `theta`: the contact nodes' friction state (law.stateSize() per node), held by
+  /// the integrator and fixed over a step.
+  FaceNewton(const FaceDofs& dofs, const FrictionLaw& law, const Eigen::VectorXd& theta, FaceNewtonOptions opt,
+             ImplicitStats& stats)
+      : dofs_(dofs), law_(law), theta_(theta), opt_(opt), stats_(stats) {}
 
   /// Solves for x from the guess in x; false when it does not converge (then
   /// worst() is the unknown whose balance is worst, or -1).
@@ -62,6 +57,7 @@ class FaceNewton {
 
   const FaceDofs& dofs_;
   const FrictionLaw& law_;
+  const Eigen::VectorXd& theta_;
   FaceNewtonOptions opt_;
   ImplicitStats& stats_;
   const Eigen::VectorXd* g_ = nullptr;    // this stage's right-hand side

@@ -53,8 +53,9 @@ ImplicitIntegrator::ImplicitIntegrator(const BlockModel& block, const Relaxation
   cache_ = std::make_unique<detail::FactorCache>(K_, C_, M_, *dofs_, opt_, stats_);
   h_ = h_ref_ = opt_.dt_initial;
   planMemory();
+  theta_ = block.law().initialStates(int(block.contact().nodes.size()));
   newton_ = std::make_unique<detail::FaceNewton>(
-      *dofs_, block.law(),
+      *dofs_, block.law(), theta_,
       detail::FaceNewtonOptions{opt_.newton_tol, opt_.refresh_ratio, block.loading().V, opt_.face_solver == "krylov"},
       stats_);
   const int ndof = block.numDofs();
@@ -250,6 +251,7 @@ std::string ImplicitIntegrator::stepSizeFailure(bool newton_failed) const {
 // t_n are the ones computed at the end of the last step); returns the plate force at its end.
 double ImplicitIntegrator::accountEnergies(double h, const Stage& s1) {
   const auto& c = block_.contact();
+  const auto& law = block_.law();
   const double r = block_.reportFactor();
   auto frictionPower = [&](const Eigen::VectorXd& v, const Eigen::VectorXd& fz) {
     double p = 0;
@@ -258,7 +260,7 @@ double ImplicitIntegrator::accountEnergies(double h, const Stage& s1) {
       const Eigen::Vector2d w(v[3 * n], v[3 * n + 1]);
       Eigen::Vector2d F;
       Eigen::Matrix2d J;
-      detail::nodeFriction(block_.law(), fz[i], w, F, J);
+      law.traction(fz[i], w, law.nodeState(theta_, int(i)), F, J);
       p -= F.dot(w);
     }
     return p;
@@ -347,13 +349,16 @@ void ImplicitIntegrator::step() {
     // Accept: the energies over the step, then the new state.
     reactions(s1);
     const double FT1 = accountEnergies(h, s1);
+    const auto& law = block_.law();
     for (std::size_t i = 0; i < c.nodes.size(); ++i) {
       const int n = c.nodes[i];
       fz_[i] = s1.f_sub[3 * n + 2];
+      const Eigen::Vector2d w(s1.v[3 * n], s1.v[3 * n + 1]);
       Eigen::Vector2d F;
       Eigen::Matrix2d J;
-      detail::nodeFriction(block_.law(), s1.fz[i], Eigen::Vector2d(s1.v[3 * n], s1.v[3 * n + 1]), F, J);
+      law.traction(s1.fz[i], w, law.nodeState(theta_, int(i)), F, J);
       ft_.row(i) = F.transpose();
+      if (law.stateSize() > 0) law.evolve(law.nodeState(theta_, int(i)), w.norm(), h);
     }
     q_ = s1.q;
     v_ = s1.v;

@@ -28,6 +28,7 @@ void ImplicitIntegrator::save(StateArchive& ar) const {
   ar.put("implicit.Cv", Cv_);
   ar.put("implicit.fz", fz_);
   ar.putMatrix("implicit.ft", ft_);
+  if (theta_.size() > 0) ar.put("implicit.theta", theta_);
   std::vector<double> open(gap_.size());
   for (std::size_t i = 0; i < gap_.size(); ++i) open[i] = gap_[i] == Gap::Open;
   ar.put("implicit.open", open);
@@ -74,6 +75,7 @@ void ImplicitIntegrator::load(const StateArchive& ar) {
   Cv_ = ar.vector("implicit.Cv", q_.size());
   fz_ = ar.vector("implicit.fz", fz_.size());
   ar.getMatrix("implicit.ft", ft_);
+  if (theta_.size() > 0) theta_ = ar.vector("implicit.theta", theta_.size());
   const auto& open = ar.array("implicit.open");
   if (open.size() != gap_.size()) throw std::runtime_error("checkpoint: another contact face");
   for (std::size_t i = 0; i < open.size(); ++i) gap_[i] = open[i] != 0 ? Gap::Open : Gap::Closed;

@@ -77,7 +77,9 @@ RelaxationResult relax(const BlockModel& block, const RelaxationOptions& opt) {
   const int ndof = block.numDofs();
   const auto& contact = block.contact();
   const int nc = static_cast<int>(contact.nodes.size());
-  const double mu_s = block.law().parameters().mu_s;
+  // At rest a node carries up to the law's static limit (mu_S for the paper's law).
+  const FrictionLaw& law = block.law();
+  const double mu_rest = law.staticLimit(law.nodeState(law.initialStates(1), 0));
   const auto& mask = block.constraintMask();
   const Eigen::VectorXd& fp = block.pressureForce();
 
@@ -131,7 +133,7 @@ RelaxationResult relax(const BlockModel& block, const RelaxationOptions& opt) {
       fz_max = std::max(fz_max, r.f_z[i]);
       const Eigen::Vector2d ut(mask[3 * n] != DofConstraint::Free ? 0.0 : r.u[3 * n], r.u[3 * n + 1]);
       Eigen::Vector2d lam = r.f_t.row(i).transpose() - kt * ut;
-      const double bound = mu_s * r.f_z[i];
+      const double bound = mu_rest * r.f_z[i];
       const bool slips = lam.norm() > bound;
       if (slips) lam *= bound / lam.norm();
       else u_stick = std::max(u_stick, kt * ut.norm());
@@ -161,7 +163,7 @@ RelaxationResult relax(const BlockModel& block, const RelaxationOptions& opt) {
       Eigen::VectorXd f = fp;
       for (int i = 0; i < nc; ++i)
         if (r.state[i] == ContactState::Slipping)
-          for (int k = 0; k < 2; ++k) f[3 * contact.nodes[i] + k] += mu_s * r.f_z[i] * dir(i, k);
+          for (int k = 0; k < 2; ++k) f[3 * contact.nodes[i] + k] += mu_rest * r.f_z[i] * dir(i, k);
       r.u = solver.solve(f);
       const Eigen::VectorXd Ku = K * r.u;
       double change = 0, fz_max = 0;
@@ -180,7 +182,7 @@ RelaxationResult relax(const BlockModel& block, const RelaxationOptions& opt) {
     for (int i = 0; i < nc; ++i) {
       const int n = contact.nodes[i];
       const Eigen::Vector2d ft = r.f_t.row(i).transpose();
-      if (r.state[i] == ContactState::Stuck && ft.norm() > mu_s * r.f_z[i] * (1 + 1e-12)) {
+      if (r.state[i] == ContactState::Stuck && ft.norm() > mu_rest * r.f_z[i] * (1 + 1e-12)) {
         r.state[i] = ContactState::Slipping;
         dir.row(i) = (ft / ft.norm()).transpose();
         ++flips;

@@ -1,8 +1,10 @@
 // Every branch of the node-local contact and friction solves.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "groove/solver/contact.hpp"
-#include "groove/solver/friction_law.hpp"
+#include "groove/solver/velocity_weakening_law.hpp"
 
 using namespace groove;
 
@@ -25,54 +27,56 @@ TEST(NormalContact, ClosesOnPenetrationAndOpensOtherwise) {
 
 namespace {
 // The residual of the node's momentum balance m (s - s*) / dt + mu(s) f_z, per m / dt.
-double residual(double s, double s_star, double k, const Friction& f) {
-  return (s - s_star) + k * FrictionLaw(f).mu(s);
+double residual(double s, double s_star, double k, const VelocityWeakeningLaw& law) {
+  return (s - s_star) + k * law.mu(s);
 }
 }  // namespace
 
-TEST(SolveFriction, EveryBranchSolvesTheNodeBalance) {
-  const Friction f;  // ve 7.075e-7, vc 4.81e-4
+TEST(VelocityWeakeningNodeSolve, EveryBranchSolvesTheNodeBalance) {
+  const VelocityWeakeningLaw law{Friction{}};  // ve 7.075e-7, vc 4.81e-4
+  const Friction& f = law.parameters();
+  using B = VelocityWeakeningLaw::Branch;
   // static: a small push is held at a creep speed below v_e
-  FrictionSolve r = solveFriction(1e-4, 1e-3, f);
-  EXPECT_EQ(r.branch, FrictionBranch::Static);
-  EXPECT_LE(r.s, f.ve);
-  EXPECT_NEAR(residual(r.s, 1e-4, 1e-3, f), 0.0, 1e-16);
+  double s = law.solveNode(1e-4, 1e-3);
+  EXPECT_EQ(law.nodeBranch(1e-4, 1e-3), B::Static);
+  EXPECT_LE(s, f.ve);
+  EXPECT_NEAR(residual(s, 1e-4, 1e-3, law), 0.0, 1e-16);
   // weakening: a push beyond the static strength with a weak normal force
   const double k = 1e-4;
-  r = solveFriction(2e-4 + k * 0.38, k, f);
-  EXPECT_EQ(r.branch, FrictionBranch::Weakening);
-  EXPECT_GT(r.s, f.ve);
-  EXPECT_LT(r.s, f.vc);
-  EXPECT_NEAR(residual(r.s, 2e-4 + k * 0.38, k, f), 0.0, 1e-16);
+  s = law.solveNode(2e-4 + k * 0.38, k);
+  EXPECT_EQ(law.nodeBranch(2e-4 + k * 0.38, k), B::Weakening);
+  EXPECT_GT(s, f.ve);
+  EXPECT_LT(s, f.vc);
+  EXPECT_NEAR(residual(s, 2e-4 + k * 0.38, k, law), 0.0, 1e-16);
   // kinetic
-  r = solveFriction(1e-2, k, f);
-  EXPECT_EQ(r.branch, FrictionBranch::Kinetic);
-  EXPECT_NEAR(r.s, 1e-2 - k * 0.1, 1e-18);
-  EXPECT_NEAR(residual(r.s, 1e-2, k, f), 0.0, 1e-16);
+  s = law.solveNode(1e-2, k);
+  EXPECT_EQ(law.nodeBranch(1e-2, k), B::Kinetic);
+  EXPECT_NEAR(s, 1e-2 - k * 0.1, 1e-18);
+  EXPECT_NEAR(residual(s, 1e-2, k, law), 0.0, 1e-16);
   // no normal force or no motion: nothing to do
-  EXPECT_EQ(solveFriction(1e-3, 0.0, f).branch, FrictionBranch::None);
-  EXPECT_EQ(solveFriction(0.0, 1.0, f).s, 0.0);
+  EXPECT_EQ(law.solveNode(1e-3, 0.0), 1e-3);
+  EXPECT_EQ(law.solveNode(0.0, 1.0), 0.0);
 }
 
-// Above v_e the weakening branch always catches s* > v_e + k mu_S while
-// k (mu_S - mu_K) < v_c (the stable step), and the kinetic branch catches it
-// beyond; so the guard for the jump of mu at v_e is never needed, and every
-// solve satisfies its node balance exactly. Checked on a sweep over s* and k.
-TEST(SolveFriction, EverySolveSatisfiesTheBalanceAcrossBranches) {
-  const Friction f;
-  int seen[5] = {0, 0, 0, 0, 0};
+// The law is continuous, so below the stable step (k (mu_S - mu_K) < v_c) s + k mu(s)
+// increases with s and exactly one branch holds the root: every solve satisfies its
+// node balance to round-off. Checked on a sweep over s* and k, beyond the stable step
+// too (where the closed forms miss and the bracketed solve of FrictionLaw takes over).
+TEST(VelocityWeakeningNodeSolve, EverySolveSatisfiesTheBalanceAcrossBranches) {
+  const VelocityWeakeningLaw law{Friction{}};
+  using B = VelocityWeakeningLaw::Branch;
+  int seen[3] = {0, 0, 0};
   for (double k = 1e-7; k < 1.0; k *= 1.7) {
     for (double s_star = 1e-9; s_star < 1.0; s_star *= 1.3) {
-      const FrictionSolve r = solveFriction(s_star, k, f);
-      ++seen[int(r.branch)];
-      ASSERT_NE(r.branch, FrictionBranch::Jump) << "k " << k << " s* " << s_star;
-      EXPECT_NEAR(residual(r.s, s_star, k, f), 0.0, 1e-12 * std::max(s_star, 1e-12))
-          << "k " << k << " s* " << s_star;
-      EXPECT_GE(r.s, 0.0);
-      EXPECT_LE(r.s, s_star);  // friction never accelerates a node
+      const double s = law.solveNode(s_star, k);
+      ++seen[int(law.branch(s))];
+      const double tol = (k * law.weakeningSlope() < 1 ? 1e-12 : 1e-9) * std::max(s_star, 1e-12);
+      EXPECT_NEAR(residual(s, s_star, k, law), 0.0, tol) << "k " << k << " s* " << s_star;
+      EXPECT_GE(s, 0.0);
+      EXPECT_LE(s, s_star);  // friction never accelerates a node
     }
   }
-  EXPECT_GT(seen[int(FrictionBranch::Static)], 0);
-  EXPECT_GT(seen[int(FrictionBranch::Weakening)], 0);
-  EXPECT_GT(seen[int(FrictionBranch::Kinetic)], 0);
+  EXPECT_GT(seen[int(B::Static)], 0);
+  EXPECT_GT(seen[int(B::Weakening)], 0);
+  EXPECT_GT(seen[int(B::Kinetic)], 0);
 }

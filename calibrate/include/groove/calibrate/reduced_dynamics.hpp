@@ -12,7 +12,7 @@
 #include <string>
 
 #include "groove/calibrate/reduced_model.hpp"
-#include "groove/solver/friction_law.hpp"
+#include "groove/solver/velocity_weakening_law.hpp"
 #include "groove/solver/plate_drive.hpp"
 #include "groove/solver/run_file.hpp"
 #include "groove/solver/stick_slip.hpp"
@@ -72,7 +72,7 @@ class ReducedDynamics {
 
   ReducedModel model_;
   ReducedDynamicsOptions opt_;
-  FrictionLaw law_;
+  VelocityWeakeningLaw law_;
   PlateDrive drive_;
   StickSlipAnalysis analysis_;
   int n_;                    // nodes

@@ -9,12 +9,14 @@
 // Every reported quantity is for the whole block: forces, energies and areas of
 // a half model are doubled (`report_factor`); S~ is a ratio and needs nothing.
 #include <Eigen/Core>
+#include <memory>
 #include <vector>
 
 #include "groove/geometry/design.hpp"
 #include "groove/geometry/mesh.hpp"
 #include "groove/solver/fem/kelvin_voigt.hpp"
 #include "groove/solver/friction_law.hpp"
+#include "groove/solver/velocity_weakening_law.hpp"
 #include "groove/solver/physics.hpp"
 #include "groove/solver/stick_slip.hpp"
 
@@ -41,13 +43,16 @@ struct ContactFace {
 
 class BlockModel {
  public:
+  /// The friction law is the paper's (VelocityWeakeningLaw of `friction`) unless
+  /// `law` is given.
   BlockModel(Mesh mesh, const GrooveDesign& design, const Material& material,
-             const Friction& friction, const Loading& loading);
+             const Friction& friction, const Loading& loading,
+             std::shared_ptr<const FrictionLaw> law = nullptr);
 
   const Mesh& mesh() const { return mesh_; }
   const GrooveDesign& design() const { return design_; }
   const Loading& loading() const { return loading_; }
-  const FrictionLaw& law() const { return law_; }
+  const FrictionLaw& law() const { return *law_; }
   const fem::KelvinVoigt& bulk() const { return bulk_; }
   const Eigen::VectorXd& mass() const { return mass_; }          ///< lumped, per dof
   const Eigen::VectorXd& pressureForce() const { return f_p_; }  ///< top pressure loads
@@ -73,7 +78,7 @@ class BlockModel {
   Mesh mesh_;
   GrooveDesign design_;
   Loading loading_;
-  FrictionLaw law_;
+  std::shared_ptr<const FrictionLaw> law_;
   fem::KelvinVoigt bulk_;
   Eigen::VectorXd mass_, f_p_;
   ContactFace contact_;

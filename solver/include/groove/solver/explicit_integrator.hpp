@@ -6,13 +6,13 @@
 //   plate y dofs: v = dU/dt (the reaction is F_T); symmetry x dofs: v = 0;
 //   contact z: u_z^{n+1} = 0 while the node would penetrate (the reaction is p A),
 //   contact x, y: m (v - v*)/dt = -mu(|v|) p A v/|v|, solved node by node
-//   (piecewise linear in |v|, so in closed form): the friction is implicit in the
-//   node's own velocity, which removes the v_e regularisation from the stability
-//   limit but keeps the scheme explicit in the bulk.
+//   (FrictionLaw::solveNode; in closed form for the paper's law): the friction is
+//   implicit in the node's own velocity, which removes the v_e regularisation from
+//   the stability limit but keeps the scheme explicit in the bulk.
 //   u^{n+1} = u^n + dt v^{n+1/2}.
 // The stable dt comes from the mesh (Gershgorin bounds of M^-1 K and M^-1 C) and
 // from the friction: the node-local problem has one solution only while
-// m / dt > (mu_S - mu_K) p A / v_c.
+// m / dt > p A times the law's weakening slope ((mu_S - mu_K) / v_c for the paper's).
 #include <Eigen/Core>
 #include <string>
 
@@ -44,7 +44,7 @@ struct StableStep {
   double omega_max = 0;  ///< Gershgorin bound of sqrt(max eig M^-1 K)
   double damping = 0;    ///< Gershgorin bound of max eig M^-1 C
   double bulk = 0;       ///< (sqrt(c^2 + 4 w^2) - c) / w^2
-  double friction = 0;   ///< min m v_c / ((mu_S - mu_K) p A)
+  double friction = 0;   ///< min m / (p A weakening slope), infinite without weakening
   double dt = 0;         ///< safety * min(bulk, friction)
 };
 
@@ -95,6 +95,7 @@ class ExplicitIntegrator : public Integrator {
   long steps_ = 0;
   Eigen::VectorXd u_, v_, a_, f_el_, f_v_, vstar_, fz_, zero_;
   Eigen::MatrixX2d ft_;
+  Eigen::VectorXd theta_;  // the friction law's state per contact node
   double FT_ = 0;  // plate force of the last step (model, not whole block)
   Energies e_;
 };

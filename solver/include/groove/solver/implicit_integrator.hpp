@@ -157,6 +157,7 @@ class ImplicitIntegrator : public Integrator {
   Eigen::VectorXd Kq_, Kv_, Cv_;
   bool same_pattern_ = false;  // K and C share their sparsity pattern (one pass for both)
   Eigen::MatrixX2d ft_;
+  Eigen::VectorXd theta_;  // the friction law's state per contact node (fixed over a step)
   double FT_ = 0;
   Energies e_;
   double visc_power_ = 0, fric_power_ = 0;  // v C v and friction power at t_n (v = 0 at start)
