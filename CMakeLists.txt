@@ -55,11 +55,15 @@ add_custom_target(groove_version ALL
   BYPRODUCTS ${GROOVE_VERSION_CPP}
   COMMENT "groove version")
 
-# The pipeline is the layout: geometry -> solver -> calibrate -> optimize -> app.
+# The pipeline is the layout: core -> geometry -> runfile -> solver (the FEM);
+# core -> reduced -> calibrate (with runfile) and optimize; app on top.
 option(GROOVE_GEOMETRY_ONLY "Build only the geometry layer (for working on it alone)" OFF)
+add_subdirectory(core)
 add_subdirectory(geometry)
 if(NOT GROOVE_GEOMETRY_ONLY)
+  add_subdirectory(runfile)
   add_subdirectory(solver)
+  add_subdirectory(reduced)
   add_subdirectory(calibrate)
   add_subdirectory(optimize)
   add_subdirectory(app)

@@ -5,7 +5,8 @@ list(REMOVE_ITEM APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(groove_cli STATIC ${APP_SOURCES} ${GROOVE_VERSION_CPP})
 add_dependencies(groove_cli groove_version)
 target_include_directories(groove_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(groove_cli PUBLIC groove::optimize groove::calibrate groove::solver groove::geometry
+target_link_libraries(groove_cli PUBLIC groove::optimize groove::calibrate groove::reduced groove::solver
+                      groove::runfile groove::geometry groove::core
                       CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 target_compile_definitions(groove_cli PRIVATE GROOVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(MPI_CXX_FOUND)  # sweeps hand cases out over MPI when launched by mpirun

@@ -15,7 +15,7 @@
 #include "command.hpp"
 #include "common.hpp"
 #include "groove/calibrate/calibration.hpp"
-#include "groove/geometry/parameter.hpp"
+#include "groove/core/parameter.hpp"
 
 namespace groove::app {
 namespace {

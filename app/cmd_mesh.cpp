@@ -5,10 +5,10 @@
 
 #include "command.hpp"
 #include "common.hpp"
+#include "groove/core/parameter.hpp"
 #include "groove/geometry/generator.hpp"
 #include "groove/geometry/mesh_stats.hpp"
 #include "groove/geometry/msh_io.hpp"
-#include "groove/geometry/parameter.hpp"
 
 namespace groove::app {
 namespace {

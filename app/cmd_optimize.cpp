@@ -17,9 +17,9 @@
 
 #include "command.hpp"
 #include "common.hpp"
+#include "groove/core/parameter.hpp"
 #include "groove/geometry/generator.hpp"
 #include "groove/geometry/msh_io.hpp"
-#include "groove/geometry/parameter.hpp"
 #include "groove/optimize/verify.hpp"
 #include "groove/solver/run.hpp"
 #include "case_progress.hpp"

@@ -10,7 +10,7 @@
 #include <optional>
 #include <sstream>
 
-#include "groove/geometry/parameter.hpp"
+#include "groove/core/parameter.hpp"
 #include "log.hpp"
 #include "simulate_command.hpp"
 #include "stop_signals.hpp"
@@ -221,7 +221,7 @@ UnitMap SimulateCommand::units() {
 // output format are this invocation's; the cadence of checkpoints is the run's).
 void SimulateCommand::adoptResumeInputs() {
   ckpt_path_ = resume_.size() > 5 && resume_.substr(resume_.size() - 5) == ".ckpt" ? resume_ : resume_ + ".ckpt";
-  resume_state_ = std::make_unique<StateArchive>(StateArchive::read(ckpt_path_, "resume"));
+  resume_state_ = std::make_unique<StateArchive>(readCheckpoint(ckpt_path_, "resume"));
   reg_->adopt(resume_state_->parameters, [](const std::string& key) {
     return whereNotWhat(key) && key != "checkpoint_every";
   });

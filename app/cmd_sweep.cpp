@@ -31,7 +31,7 @@
 
 #include "command.hpp"
 #include "common.hpp"
-#include "groove/geometry/parameter.hpp"
+#include "groove/core/parameter.hpp"
 #include "case_progress.hpp"
 #include "log.hpp"
 #include "groove/solver/run_scheduler.hpp"

@@ -8,10 +8,10 @@
 #include "log.hpp"
 #include "command.hpp"
 #include "common.hpp"
-#include "groove/calibrate/reduced_dynamics.hpp"
-#include "groove/calibrate/reduced_model.hpp"
-#include "groove/geometry/parameter.hpp"
+#include "groove/core/parameter.hpp"
 #include "groove/optimize/target.hpp"
+#include "groove/reduced/reduced_dynamics.hpp"
+#include "groove/reduced/reduced_model.hpp"
 
 namespace groove::app {
 namespace {
@@ -169,7 +169,9 @@ class TheoryCommand : public Command {
       std::fprintf(stderr, "\r  U/L = %.3e  cycles = %d  F_T/F_N = %.4f  S~ = %.3f   ",
                    s.U / m.design().L, a.cycles(), s.FT_FN, s.S_tilde);
     };
-    const ReducedDynamicsResult res = dyn.run(out_.empty() ? nullptr : &runfile, progress);
+    std::function<void(const Sample&, double)> record;
+    if (!out_.empty()) record = [&](const Sample& s, double dt) { runfile.addSample(s, dt); };
+    const ReducedDynamicsResult res = dyn.run(record, progress);
     if (tty) std::fprintf(stderr, "\r%80s\r", "");
     const auto& a = dyn.analysis();
     nlohmann::json s;

@@ -5,7 +5,7 @@
 #include <memory>
 #include <vector>
 
-#include "groove/solver/run_file.hpp"
+#include "groove/runfile/run_file.hpp"
 #include "params.hpp"
 
 namespace groove::app {

@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "groove/geometry/parameter.hpp"
+#include "groove/core/parameter.hpp"
 
 const char* groove_version_string();  // generated at build time (cmake/version.cmake)
 

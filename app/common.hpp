@@ -4,10 +4,10 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "groove/geometry/design.hpp"
+#include "groove/core/design.hpp"
+#include "groove/core/physics.hpp"
 #include "groove/geometry/generator.hpp"
-#include "groove/solver/physics.hpp"
-#include "groove/solver/run_file.hpp"
+#include "groove/runfile/run_file.hpp"
 #include "params.hpp"
 
 namespace groove::app {

@@ -10,7 +10,7 @@
 
 #include "command.hpp"
 #include "common.hpp"
-#include "groove/geometry/parameter.hpp"
+#include "groove/core/parameter.hpp"
 #include "log.hpp"
 
 namespace groove::app {

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "groove/geometry/parameter.hpp"
+#include "groove/core/parameter.hpp"
 
 namespace groove::app {
 

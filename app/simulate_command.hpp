@@ -7,7 +7,7 @@
 
 #include "command.hpp"
 #include "common.hpp"
-#include "groove/solver/checkpoint.hpp"
+#include "groove/runfile/checkpoint.hpp"
 #include "groove/solver/run.hpp"
 
 namespace groove::app {

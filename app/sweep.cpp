@@ -11,7 +11,7 @@
 
 #include "command.hpp"
 #include "simulate_command.hpp"
-#include "groove/geometry/parameter.hpp"
+#include "groove/core/parameter.hpp"
 
 namespace groove::app {
 

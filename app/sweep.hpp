@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "groove/runfile/run_file.hpp"
 #include "groove/solver/run.hpp"
-#include "groove/solver/run_file.hpp"
 
 namespace groove::app {
 

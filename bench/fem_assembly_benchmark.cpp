@@ -15,7 +15,7 @@
 #include <functional>
 #include <vector>
 
-#include "groove/geometry/design.hpp"
+#include "groove/core/design.hpp"
 #include "groove/geometry/generator.hpp"
 #include "groove/solver/fem/assembly.hpp"
 #include "groove/solver/fem/kelvin_voigt.hpp"

@@ -18,8 +18,8 @@
 #include <functional>
 #include <vector>
 
+#include "groove/core/parameter.hpp"
 #include "groove/geometry/generator.hpp"
-#include "groove/geometry/parameter.hpp"
 #include "groove/solver/block.hpp"
 #include "groove/solver/schur_factor.hpp"
 #include "bench_util.hpp"

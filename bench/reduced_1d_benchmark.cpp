@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "groove/calibrate/reduced_dynamics.hpp"
+#include "groove/reduced/reduced_dynamics.hpp"
 
 int main() {
   using namespace groove;

@@ -1,8 +1,8 @@
-# calibrate: the reduced model (closed form and 1D dynamics) and the Ceres fit of
-# alpha.
+# calibrate: the Ceres fit of the reduced model's alpha to FEM runs (run files or
+# a table); no FEM.
 file(GLOB CALIBRATE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(groove_calibrate ${CALIBRATE_SOURCES})
 add_library(groove::calibrate ALIAS groove_calibrate)
 target_include_directories(groove_calibrate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(groove_calibrate PUBLIC groove::solver groove::geometry Eigen3::Eigen
+target_link_libraries(groove_calibrate PUBLIC groove::reduced groove::runfile Eigen3::Eigen
                       PRIVATE Ceres::ceres)

@@ -12,9 +12,9 @@ find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 set(R ${GROOVE_ROOT})
 add_executable(fuzz_config fuzz_config.cpp ${R}/app/params.cpp ${R}/app/common.cpp
-               ${R}/geometry/src/design.cpp ${R}/geometry/src/parameter.cpp
-               ${R}/solver/src/physics.cpp)
-target_include_directories(fuzz_config PRIVATE ${R}/app ${R}/geometry/include ${R}/solver/include)
+               ${R}/core/src/design.cpp ${R}/core/src/parameter.cpp ${R}/core/src/physics.cpp)
+target_include_directories(fuzz_config PRIVATE ${R}/app ${R}/core/include ${R}/geometry/include
+                           ${R}/runfile/include ${R}/solver/include)
 target_compile_options(fuzz_config PRIVATE -g -O1 -fsanitize=fuzzer,address,undefined
                        -fno-sanitize-recover=undefined)
 target_link_options(fuzz_config PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -12,7 +12,7 @@
 #include <string>
 
 #include "common.hpp"
-#include "groove/geometry/parameter.hpp"
+#include "groove/core/parameter.hpp"
 
 // The fuzz target has no generated version file.
 const char* groove_version_string() { return "fuzz"; }

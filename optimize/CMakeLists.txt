@@ -4,5 +4,5 @@ file(GLOB OPTIMIZE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c
 add_library(groove_optimize ${OPTIMIZE_SOURCES})
 add_library(groove::optimize ALIAS groove_optimize)
 target_include_directories(groove_optimize PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(groove_optimize PUBLIC groove::calibrate groove::geometry
+target_link_libraries(groove_optimize PUBLIC groove::reduced
                       PRIVATE NLopt::nlopt_cxx)

@@ -28,6 +28,21 @@ foreach(layer ${GROOVE_TEST_LAYERS})
   endif()
 endforeach()
 
+# The layers' link graph: a program of the reduced model or the design search links
+# no FEM (CHOLMOD, gmsh) and no HDF5; the calibration reads run files (HDF5) but links
+# no FEM. ldd of the test programs that link only those libraries.
+if(NOT GROOVE_GEOMETRY_ONLY)
+  foreach(check "test_reduced_model|cholmod|hdf5|gmsh" "test_design_search|cholmod|hdf5|gmsh"
+                "test_calibration|cholmod|gmsh")
+    string(REPLACE "|" ";" parts "${check}")
+    list(POP_FRONT parts program)
+    list(JOIN parts "|" forbidden)
+    add_test(NAME links_${program}
+             COMMAND bash -c "ldd \"$1\" | grep -Ei '${forbidden}' && exit 1; ldd \"$1\" >/dev/null"
+                     _ $<TARGET_FILE:${program}>)
+  endforeach()
+endif()
+
 # A bounded fuzz run of the config reader (fuzz/fuzz_config.cpp): 60 s from the
 # seed corpus; a finding fails the test and leaves crash-* in build/fuzz.
 if(GROOVE_FUZZ_BINARY)

@@ -9,8 +9,8 @@
 #include <map>
 #include <sstream>
 
-#include "groove/calibrate/reduced_model.hpp"
-#include "groove/solver/run_file.hpp"
+#include "groove/reduced/reduced_model.hpp"
+#include "groove/runfile/run_file.hpp"
 
 namespace groove {
 

@@ -9,7 +9,7 @@
 
 #include "gmsh_mesh.hpp"
 #include "gmsh_session.hpp"
-#include "groove/geometry/parameter.hpp"
+#include "groove/core/parameter.hpp"
 #include "layout.hpp"
 #include "mesh_ops.hpp"
 

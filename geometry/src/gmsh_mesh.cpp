@@ -6,7 +6,7 @@
 #include <numeric>
 #include <unordered_map>
 
-#include "groove/geometry/parameter.hpp"
+#include "groove/core/parameter.hpp"
 #include "mesh_ops.hpp"
 
 namespace groove::detail {

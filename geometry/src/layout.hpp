@@ -5,7 +5,7 @@
 // from the size field; node positions are computed only when gmsh needs them.
 #include <vector>
 
-#include "groove/geometry/design.hpp"
+#include "groove/core/design.hpp"
 #include "groove/geometry/generator.hpp"
 #include "spacing.hpp"
 

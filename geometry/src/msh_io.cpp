@@ -10,7 +10,7 @@
 
 #include "gmsh_mesh.hpp"
 #include "gmsh_session.hpp"
-#include "groove/geometry/parameter.hpp"
+#include "groove/core/parameter.hpp"
 
 namespace groove {
 

@@ -7,7 +7,7 @@
 #include <limits>
 #include <sstream>
 
-#include "groove/geometry/parameter.hpp"
+#include "groove/core/parameter.hpp"
 #include "groove/optimize/target.hpp"
 
 namespace groove {

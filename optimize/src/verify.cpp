@@ -4,7 +4,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "groove/geometry/parameter.hpp"
+#include "groove/core/parameter.hpp"
 
 namespace groove {
 

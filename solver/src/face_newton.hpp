@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 
 #include "face_system.hpp"
-#include "groove/solver/friction_law.hpp"
+#include "groove/core/friction_law.hpp"
 #include "groove/solver/implicit_integrator.hpp"
 
 namespace groove::detail {

@@ -7,7 +7,7 @@
 #include "face_dofs.hpp"
 #include "face_newton.hpp"
 #include "factor_cache.hpp"
-#include "groove/geometry/parameter.hpp"
+#include "groove/core/parameter.hpp"
 #include "sparse_util.hpp"
 #include "wall_clock.hpp"
 

@@ -10,7 +10,7 @@
 
 #include "face_dofs.hpp"
 #include "factor_cache.hpp"
-#include "groove/geometry/parameter.hpp"
+#include "groove/core/parameter.hpp"
 #include "groove/solver/implicit_integrator.hpp"
 #include "groove/solver/memory.hpp"
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "groove/solver/checkpoint.hpp"
+#include "groove/core/state_archive.hpp"
 #include "groove/solver/implicit_integrator.hpp"
 #include "face_dofs.hpp"
 #include "factor_cache.hpp"

@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <memory>
 
-#include "groove/geometry/parameter.hpp"
-#include "groove/solver/checkpoint.hpp"
+#include "groove/core/parameter.hpp"
+#include "groove/runfile/checkpoint.hpp"
 #include "groove/solver/memory.hpp"
 #include "groove/solver/relaxation.hpp"
 #include "groove/solver/run_scheduler.hpp"
@@ -206,7 +206,7 @@ RunResult simulate(const RunSpec& spec, RunObserver* observer) {
   }
   std::unique_ptr<StateArchive> second_state;
   if (estimate && spec.resume && !spec.checkpoint.empty() && std::filesystem::exists(secondCheckpoint(spec)))
-    second_state = std::make_unique<StateArchive>(StateArchive::read(secondCheckpoint(spec), "resume"));
+    second_state = std::make_unique<StateArchive>(readCheckpoint(secondCheckpoint(spec), "resume"));
   if (second_state && spec.check_resume) spec.check_resume(*second_state, secondCheckpoint(spec));
 
   RunResult res;

@@ -63,7 +63,7 @@ SimulationResult runStickSlip(const BlockModel& block, Integrator& in,
     a.put("loop.first_break", first_break);
     a.put("loop.done", (long long)res.finished);
     a.put("loop.stop_reason", res.stop_reason);
-    a.write(opt.checkpoint_path);
+    writeCheckpoint(a, opt.checkpoint_path);
     ++res.checkpoints;
   };
   if (opt.resume) {

@@ -15,9 +15,9 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_fixture.hpp"
-#include "groove/geometry/parameter.hpp"
-#include "groove/solver/checkpoint.hpp"
-#include "groove/solver/run_file.hpp"
+#include "groove/core/parameter.hpp"
+#include "groove/runfile/checkpoint.hpp"
+#include "groove/runfile/run_file.hpp"
 
 namespace {
 
@@ -39,7 +39,7 @@ void waitUntilStepping(const fs::path& dir, int ms) { waitFor(dir, {"TR-BDF2", "
 long checkpointSteps(const fs::path& f) {
   if (!fs::exists(f)) return -1;
   try {
-    return long(groove::StateArchive::read(f.string()).integer("loop.steps"));
+    return long(groove::readCheckpoint(f.string()).integer("loop.steps"));
   } catch (const groove::ParameterError& e) {
     if (!fs::exists(f)) return -1;  // removed at the end of the run, between the two calls
     ADD_FAILURE() << "a checkpoint a reader could see is not complete: " << e.what();

@@ -13,7 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "groove/solver/run_file.hpp"
+#include "groove/runfile/run_file.hpp"
 
 namespace fs = std::filesystem;
 

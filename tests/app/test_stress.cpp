@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "cli_fixture.hpp"
-#include "groove/solver/run_file.hpp"
+#include "groove/runfile/run_file.hpp"
 
 namespace {
 

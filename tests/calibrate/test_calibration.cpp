@@ -17,8 +17,8 @@
 #include <string>
 
 #include "groove/calibrate/calibration.hpp"
-#include "groove/calibrate/reduced_model.hpp"
-#include "groove/solver/run_file.hpp"
+#include "groove/reduced/reduced_model.hpp"
+#include "groove/runfile/run_file.hpp"
 
 #include "../app/cli_fixture.hpp"
 

@@ -8,8 +8,9 @@
 #include <cmath>
 #include <filesystem>
 
-#include "groove/calibrate/reduced_dynamics.hpp"
-#include "groove/geometry/parameter.hpp"
+#include "groove/core/parameter.hpp"
+#include "groove/reduced/reduced_dynamics.hpp"
+#include "groove/runfile/run_file.hpp"
 
 using namespace groove;
 
@@ -50,7 +51,7 @@ TEST_P(Precursor, FollowsAppendixD) {
   o.u_max = m.UOfStilde(0.5 * m.ScStar());
   ReducedDynamics dyn(m, o);
   int checked = 0;
-  dyn.run(nullptr, [&](const Sample& s, const StickSlipAnalysis&) {
+  dyn.run({}, [&](const Sample& s, const StickSlipAnalysis&) {
     const double S_th = m.StildeOfU(s.U);
     if (S_th < c.S_from || S_th > 0.5 * m.ScStar()) return;
     EXPECT_LE(std::abs(s.S_tilde - S_th), 0.02 * S_th + 1.0 / o.elements) << "U = " << s.U;
@@ -107,7 +108,7 @@ TEST(ReducedDynamics, FromRestReachesAndDetectsPeriodicStickSlip) {
   ReducedDynamics dyn(m, o);
   RunFile run;
   run.parameters["code"] = std::string("groove");
-  const auto res = dyn.run(&run);
+  const auto res = dyn.run([&](const Sample& s, double dt) { run.addSample(s, dt); });
   ASSERT_TRUE(res.finished);
   EXPECT_EQ(res.stop_reason, "periodic stick-slip");
   const auto& a = dyn.analysis();
@@ -137,7 +138,7 @@ TEST(ReducedDynamics, ObservablesStayPhysical) {
   o.cycles = 2;
   ReducedDynamics dyn(m, o);
   double prev_t = -1;
-  dyn.run(nullptr, [&](const Sample& s, const StickSlipAnalysis&) {
+  dyn.run({}, [&](const Sample& s, const StickSlipAnalysis&) {
     EXPECT_GT(s.t, prev_t);
     prev_t = s.t;
     EXPECT_GE(s.S_tilde, 0.0);
@@ -179,7 +180,7 @@ TEST(ReducedDynamics, AdaptiveStepRespectsItsTolerance) {
     o.dt = dt;
     ReducedDynamics dyn(m, o);
     std::vector<std::pair<double, double>> trace;  // (U, F_T/F_N) per accepted step
-    const auto res = dyn.run(nullptr, [&](const Sample& s, const StickSlipAnalysis&) {
+    const auto res = dyn.run({}, [&](const Sample& s, const StickSlipAnalysis&) {
       trace.emplace_back(s.U, s.FT_FN);
     });
     EXPECT_TRUE(res.finished) << res.stop_reason;

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <complex>
 
-#include "groove/calibrate/reduced_model.hpp"
+#include "groove/reduced/reduced_model.hpp"
 
 using namespace groove;
 

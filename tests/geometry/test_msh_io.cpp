@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include "groove/core/parameter.hpp"
 #include "groove/geometry/generator.hpp"
 #include "groove/geometry/msh_io.hpp"
-#include "groove/geometry/parameter.hpp"
 #include "mesh_checks.hpp"
 
 namespace groove {

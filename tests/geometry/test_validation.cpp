@@ -2,9 +2,9 @@
 // meshed.
 #include <gtest/gtest.h>
 
+#include "groove/core/parameter.hpp"
 #include "groove/geometry/generator.hpp"
 #include "groove/geometry/msh_io.hpp"
-#include "groove/geometry/parameter.hpp"
 
 namespace groove {
 namespace {

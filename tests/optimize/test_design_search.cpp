@@ -6,7 +6,7 @@
 #include <chrono>
 #include <functional>
 
-#include "groove/geometry/parameter.hpp"
+#include "groove/core/parameter.hpp"
 #include "groove/optimize/design_search.hpp"
 #include "groove/optimize/verify.hpp"
 

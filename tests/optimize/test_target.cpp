@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "groove/geometry/parameter.hpp"
+#include "groove/core/parameter.hpp"
 #include "groove/optimize/target.hpp"
 
 using namespace groove;

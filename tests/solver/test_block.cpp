@@ -6,8 +6,8 @@
 #include <Eigen/SparseCholesky>
 #include <filesystem>
 
+#include "groove/core/parameter.hpp"
 #include "groove/geometry/generator.hpp"
-#include "groove/geometry/parameter.hpp"
 #include "groove/solver/explicit_integrator.hpp"
 #include "groove/solver/implicit_integrator.hpp"
 #include "groove/solver/relaxation.hpp"

@@ -3,8 +3,8 @@
 
 #include <algorithm>
 
+#include "groove/core/velocity_weakening_law.hpp"
 #include "groove/solver/contact.hpp"
-#include "groove/solver/velocity_weakening_law.hpp"
 
 using namespace groove;
 

@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-#include "groove/solver/velocity_weakening_law.hpp"
+#include "groove/core/velocity_weakening_law.hpp"
 
 using namespace groove;
 

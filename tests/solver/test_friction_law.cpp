@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "groove/geometry/parameter.hpp"
-#include "groove/solver/velocity_weakening_law.hpp"
+#include "groove/core/parameter.hpp"
+#include "groove/core/velocity_weakening_law.hpp"
 
 using namespace groove;
 

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "groove/core/rate_state_law.hpp"
 #include "groove/geometry/generator.hpp"
 #include "groove/solver/implicit_integrator.hpp"
-#include "groove/solver/rate_state_law.hpp"
 #include "groove/solver/relaxation.hpp"
 
 using namespace groove;

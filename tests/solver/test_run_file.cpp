@@ -3,8 +3,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "groove/geometry/parameter.hpp"
-#include "groove/solver/run_file.hpp"
+#include "groove/core/parameter.hpp"
+#include "groove/runfile/run_file.hpp"
 
 using namespace groove;
 namespace fs = std::filesystem;

@@ -3,8 +3,8 @@
 
 #include <vector>
 
-#include "groove/geometry/parameter.hpp"
-#include "groove/solver/stick_slip.hpp"
+#include "groove/core/parameter.hpp"
+#include "groove/core/stick_slip.hpp"
 
 using namespace groove;
 

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "groove/solver/plate_drive.hpp"
-#include "groove/solver/time_control.hpp"
+#include "groove/core/plate_drive.hpp"
+#include "groove/core/time_control.hpp"
 
 using namespace groove;
 

@@ -6,7 +6,7 @@
 
 #include "box_mesh.hpp"
 #include "fem_test_util.hpp"
-#include "groove/geometry/parameter.hpp"
+#include "groove/core/parameter.hpp"
 #include "groove/solver/fem/assembly.hpp"
 #include "groove/solver/fem/kelvin_voigt.hpp"
 

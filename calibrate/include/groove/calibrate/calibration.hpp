@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "groove/geometry/parameter.hpp"
-#include "groove/solver/physics.hpp"
+#include "groove/core/parameter.hpp"
+#include "groove/core/physics.hpp"
 
 namespace groove {
 

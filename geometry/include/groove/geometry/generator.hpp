@@ -12,7 +12,7 @@
 // y = 0) and grow geometrically, by `grading` per cell, away from them, optionally up
 // to dx_max; x is always uniform. The full mesh is the half mesh (x in [0, W/2])
 // mirrored about x = W/2, node for node.
-#include "groove/geometry/design.hpp"
+#include "groove/core/design.hpp"
 #include "groove/geometry/mesh.hpp"
 
 namespace groove {

@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "groove/calibrate/reduced_model.hpp"
+#include "groove/reduced/reduced_model.hpp"
 
 namespace groove {
 

@@ -5,7 +5,7 @@
 //       = (mu_S - mu_K) P_ext L^2 / (v_c alpha H),
 // so the inverse is exact. mu_M falls monotonically with kappa, and kappa of a
 // design is at most phi, so the reachable mu_M is [mu_M(phi_max), mu_M(0)].
-#include "groove/calibrate/reduced_model.hpp"
+#include "groove/reduced/reduced_model.hpp"
 
 namespace groove {
 

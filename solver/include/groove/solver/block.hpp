@@ -12,13 +12,13 @@
 #include <memory>
 #include <vector>
 
-#include "groove/geometry/design.hpp"
+#include "groove/core/design.hpp"
+#include "groove/core/friction_law.hpp"
+#include "groove/core/physics.hpp"
+#include "groove/core/stick_slip.hpp"
+#include "groove/core/velocity_weakening_law.hpp"
 #include "groove/geometry/mesh.hpp"
 #include "groove/solver/fem/kelvin_voigt.hpp"
-#include "groove/solver/friction_law.hpp"
-#include "groove/solver/velocity_weakening_law.hpp"
-#include "groove/solver/physics.hpp"
-#include "groove/solver/stick_slip.hpp"
 
 namespace groove {
 

@@ -2,7 +2,7 @@
 // The contact face, node by node (uguca/Akantu split-node style): the contact
 // computes the force that keeps a node closed; the friction on it is the law's node
 // problem (FrictionLaw::solveNode). Used by the explicit integrator.
-#include "groove/solver/physics.hpp"
+#include "groove/core/physics.hpp"
 
 namespace groove {
 

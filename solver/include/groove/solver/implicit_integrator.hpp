@@ -23,12 +23,12 @@
 #include <string>
 #include <vector>
 
+#include "groove/core/plate_drive.hpp"
+#include "groove/core/time_control.hpp"
 #include "groove/solver/block.hpp"
-#include "groove/solver/explicit_integrator.hpp"
+#include "groove/solver/energies.hpp"
 #include "groove/solver/integrator.hpp"
-#include "groove/solver/plate_drive.hpp"
 #include "groove/solver/relaxation.hpp"
-#include "groove/solver/time_control.hpp"
 
 namespace groove {
 

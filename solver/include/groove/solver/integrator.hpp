@@ -4,7 +4,7 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "groove/solver/stick_slip.hpp"
+#include "groove/core/stick_slip.hpp"
 
 namespace groove {
 

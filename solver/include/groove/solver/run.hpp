@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "groove/geometry/design.hpp"
+#include "groove/core/design.hpp"
+#include "groove/core/physics.hpp"
 #include "groove/geometry/generator.hpp"
 #include "groove/solver/explicit_integrator.hpp"
 #include "groove/solver/implicit_integrator.hpp"
-#include "groove/solver/physics.hpp"
 #include "groove/solver/simulation.hpp"
 
 namespace groove {

@@ -8,11 +8,12 @@
 #include <string>
 #include <vector>
 
+#include "groove/core/stick_slip.hpp"
+#include "groove/runfile/checkpoint.hpp"
+#include "groove/runfile/run_file.hpp"
 #include "groove/solver/block.hpp"
-#include "groove/solver/checkpoint.hpp"
+#include "groove/solver/energies.hpp"
 #include "groove/solver/integrator.hpp"
-#include "groove/solver/run_file.hpp"
-#include "groove/solver/stick_slip.hpp"
 
 namespace groove {
 

@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
+#include "groove/core/physics.hpp"
 #include "groove/geometry/mesh.hpp"
 #include "groove/solver/fem/tet4.hpp"
-#include "groove/solver/physics.hpp"
 
 namespace groove::fem {
 

@@ -12,9 +12,9 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "groove/core/physics.hpp"
 #include "groove/geometry/mesh.hpp"
 #include "groove/solver/fem/assembly.hpp"
-#include "groove/solver/physics.hpp"
 
 namespace groove::fem {
 

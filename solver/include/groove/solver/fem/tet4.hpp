@@ -13,7 +13,7 @@
 // eta2 tr(deps/dt) I is the same form with 2 mu -> eta1, lambda -> eta2.
 #include <Eigen/Core>
 
-#include "groove/solver/physics.hpp"
+#include "groove/core/physics.hpp"
 
 namespace groove::fem {
 

@@ -18,16 +18,13 @@
 #include <variant>
 #include <vector>
 
-#include "groove/solver/stick_slip.hpp"
+#include "groove/core/attributes.hpp"
+#include "groove/core/stick_slip.hpp"
 
 namespace groove {
 
-using Attribute = std::variant<double, long long, std::string>;
-using AttributeMap = std::map<std::string, Attribute>;
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 using IndexMatrix = Eigen::Matrix<long long, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-/// Unit of each entry of an attribute group ("length", "time", "-" for dimensionless).
-using UnitMap = std::map<std::string, std::string>;
 
 /// The layout this code writes; files without /@schema_version are version 1
 /// (hyphenated keys, fixed-length strings, brp_count as float, index as attributes).

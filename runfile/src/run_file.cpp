@@ -1,4 +1,4 @@
-#include "groove/solver/run_file.hpp"
+#include "groove/runfile/run_file.hpp"
 
 #include <hdf5.h>
 
@@ -10,8 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "groove/geometry/parameter.hpp"
-#include "groove/solver/checkpoint.hpp"
+#include "groove/core/parameter.hpp"
+#include "groove/runfile/checkpoint.hpp"
 
 namespace groove {
 
@@ -498,52 +498,17 @@ herr_t collectName(hid_t, const char* name, const H5L_info_t*, void* out) {
 }
 }  // namespace
 
-double StateArchive::real(const std::string& name) const {
-  auto it = scalars_.find(name);
-  if (it == scalars_.end() || !std::holds_alternative<double>(it->second))
-    throw std::runtime_error("checkpoint: no real value '" + name + "'");
-  return std::get<double>(it->second);
-}
-
-long long StateArchive::integer(const std::string& name) const {
-  auto it = scalars_.find(name);
-  if (it == scalars_.end() || !std::holds_alternative<long long>(it->second))
-    throw std::runtime_error("checkpoint: no integer value '" + name + "'");
-  return std::get<long long>(it->second);
-}
-
-std::string StateArchive::text(const std::string& name) const {
-  auto it = scalars_.find(name);
-  if (it == scalars_.end() || !std::holds_alternative<std::string>(it->second))
-    throw std::runtime_error("checkpoint: no text value '" + name + "'");
-  return std::get<std::string>(it->second);
-}
-
-const std::vector<double>& StateArchive::array(const std::string& name) const {
-  auto it = arrays_.find(name);
-  if (it == arrays_.end()) throw std::runtime_error("checkpoint: no array '" + name + "'");
-  return it->second;
-}
-
-Eigen::VectorXd StateArchive::vector(const std::string& name, Eigen::Index size) const {
-  const auto& a = array(name);
-  if (size >= 0 && Eigen::Index(a.size()) != size)
-    throw std::runtime_error("checkpoint: '" + name + "' has " + std::to_string(a.size()) +
-                             " entries, the model " + std::to_string(size));
-  return Eigen::Map<const Eigen::VectorXd>(a.data(), Eigen::Index(a.size()));
-}
-
-void StateArchive::write(const std::string& path) const {
+void writeCheckpoint(const StateArchive& a, const std::string& path) {
   quietHdf5();
   writeAtomically(path, "checkpoint", [&](hid_t file) {
-    writeAttributes(file, "/parameters", parameters);
+    writeAttributes(file, "/parameters", a.parameters);
     Id state = makeGroup(file, "/state");
-    for (const auto& [k, v] : scalars_) writeAttribute(state, k, v);
-    for (const auto& [k, a] : arrays_) writeVector(state, k, a);
+    for (const auto& [k, v] : a.scalars()) writeAttribute(state, k, v);
+    for (const auto& [k, x] : a.arrays()) writeVector(state, k, x);
   });
 }
 
-StateArchive StateArchive::read(const std::string& path, const std::string& parameter) {
+StateArchive readCheckpoint(const std::string& path, const std::string& parameter) {
   quietHdf5();
   auto bad = [&](const std::string& why) {
     return ParameterError(parameter, "parameter '" + parameter + "': '" + path + "' " + why);
@@ -554,7 +519,7 @@ StateArchive StateArchive::read(const std::string& path, const std::string& para
   try {
     Id file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open " + path);
     a.parameters = readAttributes(file, "/parameters");
-    a.scalars_ = readAttributes(file, "/state");
+    for (const auto& [k, v] : readAttributes(file, "/state")) a.put(k, v);
     Id state(H5Gopen2(file, "/state", H5P_DEFAULT), H5Gclose, "open /state");
     std::vector<std::string> names;
     hsize_t idx = 0;
@@ -565,7 +530,7 @@ StateArchive StateArchive::read(const std::string& path, const std::string& para
       std::vector<double> v(std::size_t(H5Sget_simple_extent_npoints(space)));
       if (!v.empty() && H5Dread(dset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
         throw std::runtime_error("cannot read " + n);
-      a.arrays_[n] = std::move(v);
+      a.put(n, v);
     }
   } catch (const std::runtime_error& e) {
     throw bad(std::string("is not a readable groove checkpoint (") + e.what() + ")");

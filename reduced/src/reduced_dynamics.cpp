@@ -1,10 +1,10 @@
-#include "groove/calibrate/reduced_dynamics.hpp"
+#include "groove/reduced/reduced_dynamics.hpp"
 
 #include <chrono>
 #include <cmath>
 
-#include "groove/geometry/parameter.hpp"
-#include "groove/solver/time_control.hpp"
+#include "groove/core/parameter.hpp"
+#include "groove/core/time_control.hpp"
 
 namespace groove {
 
@@ -210,7 +210,8 @@ double ReducedDynamics::errorNorm(double h, double d, const Stage& s0, const Sta
 }
 
 ReducedDynamicsResult ReducedDynamics::run(
-    RunFile* run, const std::function<void(const Sample&, const StickSlipAnalysis&)>& progress) {
+    const std::function<void(const Sample&, double dt)>& record,
+    const std::function<void(const Sample&, const StickSlipAnalysis&)>& progress) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   ReducedDynamicsResult res;
@@ -219,7 +220,7 @@ ReducedDynamicsResult ReducedDynamics::run(
   double h = adaptive ? std::min(opt_.dt_max, 1.0) : opt_.dt;
   Sample s = observe();
   analysis_.add(s);
-  if (run) run->addSample(s, 0.0);
+  if (record) record(s, 0.0);
   int newton_it = 0;
 
   while (res.steps < opt_.max_steps) {
@@ -258,7 +259,7 @@ ReducedDynamicsResult ReducedDynamics::run(
       h = opt_.dt;
     s = observe();
     analysis_.add(s);
-    if (run) run->addSample(s, h_used);
+    if (record) record(s, h_used);
     if (progress) progress(s, analysis_);
 
     res.stop_reason = stopReason({opt_.cycles, opt_.stop_when_periodic, opt_.u_max}, analysis_, s);

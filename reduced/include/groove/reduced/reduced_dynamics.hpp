@@ -6,16 +6,15 @@
 // with the regularised friction law (eq. mu_v). Linear elements with lumped
 // mass; TR-BDF2 in time with a semismooth Newton (line search) on the friction
 // and an embedded error estimate driving a PI controller (or a fixed dt). It
-// feeds the generic StickSlipAnalysis and writes the run file of DESIGN.md.
+// feeds the generic StickSlipAnalysis, and its samples the run file of DESIGN.md.
 #include <Eigen/Core>
 #include <functional>
 #include <string>
 
-#include "groove/calibrate/reduced_model.hpp"
-#include "groove/solver/velocity_weakening_law.hpp"
-#include "groove/solver/plate_drive.hpp"
-#include "groove/solver/run_file.hpp"
-#include "groove/solver/stick_slip.hpp"
+#include "groove/core/plate_drive.hpp"
+#include "groove/core/stick_slip.hpp"
+#include "groove/core/velocity_weakening_law.hpp"
+#include "groove/reduced/reduced_model.hpp"
 
 namespace groove {
 
@@ -46,9 +45,10 @@ class ReducedDynamics {
  public:
   ReducedDynamics(const ReducedModel& model, ReducedDynamicsOptions opt);
 
-  /// Runs to a stop criterion; every accepted step goes to the analysis and run.
-  /// `progress` (optional) is called after each accepted step.
-  ReducedDynamicsResult run(RunFile* run = nullptr,
+  /// Runs to a stop criterion; every accepted step goes to the analysis and, with
+  /// its step size, to `record` (optional: a run file's addSample, say). `progress`
+  /// (optional) is called after each accepted step.
+  ReducedDynamicsResult run(const std::function<void(const Sample&, double dt)>& record = {},
                             const std::function<void(const Sample&, const StickSlipAnalysis&)>&
                                 progress = {});
 

@@ -1,23 +1,18 @@
 #pragma once
 // StateArchive: the whole state of a run between two steps, as named scalars,
-// strings and arrays, and its HDF5 checkpoint file:
-//   /parameters  attributes: the resolved inputs of the run (as in the run file)
-//   /state       attributes: scalars and strings; datasets: arrays (flat, double)
-// The file is written under a temporary name and renamed, so a reader (or a
-// resume after SIGKILL) only ever sees a complete checkpoint. Every value is
-// stored bit for bit: a resumed run continues exactly where the saved one was.
+// strings and arrays. Integrators, the stick-slip analysis and the run record save
+// into it and load from it; checkpoint.hpp writes it to a file and reads it back,
+// bit for bit, so a resumed run continues exactly where the saved one was.
 #include <Eigen/Core>
 #include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "groove/solver/run_file.hpp"
+#include "groove/core/attributes.hpp"
 
 namespace groove {
 
-/// A checkpoint that does not fit the run it is loaded into (another mesh, another
-/// integrator, a missing entry).
 struct CheckpointError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
@@ -61,11 +56,10 @@ class StateArchive {
 
   AttributeMap parameters;  ///< the run's resolved inputs, to check a resume against
 
-  /// Atomic write (temporary name, then rename). Throws ParameterError("checkpoint", ...)
-  /// when the location is not writable.
-  void write(const std::string& path) const;
-  /// Throws ParameterError(parameter, ...) when path is not a groove checkpoint.
-  static StateArchive read(const std::string& path, const std::string& parameter = "resume");
+  void put(const std::string& name, const Attribute& x) { scalars_[name] = x; }
+  /// Every entry, for the checkpoint file (checkpoint.hpp).
+  const std::map<std::string, Attribute>& scalars() const { return scalars_; }
+  const std::map<std::string, std::vector<double>>& arrays() const { return arrays_; }
 
  private:
   std::map<std::string, Attribute> scalars_;

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <complex>
 
-#include "groove/geometry/design.hpp"
-#include "groove/solver/physics.hpp"
+#include "groove/core/design.hpp"
+#include "groove/core/physics.hpp"
 
 namespace groove {
 

@@ -1,8 +1,8 @@
-#include "groove/geometry/design.hpp"
+#include "groove/core/design.hpp"
 
 #include <limits>
 
-#include "groove/geometry/parameter.hpp"
+#include "groove/core/parameter.hpp"
 
 namespace groove {
 

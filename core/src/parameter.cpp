@@ -1,4 +1,4 @@
-#include "groove/geometry/parameter.hpp"
+#include "groove/core/parameter.hpp"
 
 #include <cmath>
 #include <limits>

@@ -1,4 +1,4 @@
-#include "groove/solver/friction_law.hpp"
+#include "groove/core/friction_law.hpp"
 
 #include <cmath>
 

@@ -15,8 +15,8 @@
 #include <cmath>
 #include <string>
 
-#include "groove/geometry/parameter.hpp"
-#include "groove/solver/friction_law.hpp"
+#include "groove/core/friction_law.hpp"
+#include "groove/core/parameter.hpp"
 
 namespace groove {
 

@@ -12,8 +12,8 @@
 // piecewise linear, so a semismooth Newton that has found every node's branch solves
 // the stage equations exactly. At rest (the relaxation, paper eq. mu_v_ver1) a node
 // carries up to mu_S.
-#include "groove/solver/friction_law.hpp"
-#include "groove/solver/physics.hpp"
+#include "groove/core/friction_law.hpp"
+#include "groove/core/physics.hpp"
 
 namespace groove {
 

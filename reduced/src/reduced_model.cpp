@@ -1,8 +1,8 @@
-#include "groove/calibrate/reduced_model.hpp"
+#include "groove/reduced/reduced_model.hpp"
 
 #include <algorithm>
 
-#include "groove/geometry/parameter.hpp"
+#include "groove/core/parameter.hpp"
 
 namespace groove {
 

@@ -1,9 +1,9 @@
-#include "groove/solver/physics.hpp"
+#include "groove/core/physics.hpp"
 
 #include <cmath>
 #include <sstream>
 
-#include "groove/geometry/parameter.hpp"
+#include "groove/core/parameter.hpp"
 
 namespace groove {
 

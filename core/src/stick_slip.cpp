@@ -1,12 +1,12 @@
-#include "groove/solver/stick_slip.hpp"
+#include "groove/core/stick_slip.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <iterator>
 #include <stdexcept>
 
-#include "groove/geometry/parameter.hpp"
-#include "groove/solver/checkpoint.hpp"
+#include "groove/core/parameter.hpp"
+#include "groove/core/state_archive.hpp"
 
 namespace groove {
 

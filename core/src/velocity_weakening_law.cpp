@@ -1,4 +1,4 @@
-#include "groove/solver/velocity_weakening_law.hpp"
+#include "groove/core/velocity_weakening_law.hpp"
 
 namespace groove {
 
