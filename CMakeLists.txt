@@ -10,38 +10,19 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)  # install layout (bin, lib, include, share), used by every layer
 
 option(GROOVE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GROOVE_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(GROOVE_BUILD_EXAMPLES "Build the examples (examples/README.md)" ON)
 
 # Dependencies (DESIGN.md section 4); every one is a Debian package installed by
-# scripts/install-deps.sh.
-find_package(OpenMP REQUIRED COMPONENTS CXX)
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(Gmsh REQUIRED)                       # cmake/FindGmsh.cmake
-find_package(HDF5 REQUIRED COMPONENTS C)
+# scripts/install-deps.sh. The libraries' own are in cmake/grooveDependencies.cmake,
+# which the installed package's grooveConfig.cmake runs too; the rest are the CLI's.
+include(grooveDependencies)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-# NLopt's C++ library has its own config next to the C one (Debian: cmake/nlopt_cxx).
-find_path(NLOPT_CXX_CONFIG_DIR NLoptConfig.cmake
-          PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake /usr/lib/cmake /usr/local/lib/cmake
-          PATH_SUFFIXES nlopt_cxx NO_DEFAULT_PATH)
-find_package(NLopt CONFIG REQUIRED HINTS ${NLOPT_CXX_CONFIG_DIR})
-if(NOT TARGET NLopt::nlopt_cxx)
-  message(FATAL_ERROR "NLopt found without its C++ library (Debian: libnlopt-cxx-dev)")
-endif()
-set(BLA_VENDOR Generic)  # FindBLAS (run by Ceres' FindSuiteSparse) would take ATLAS
-find_package(Ceres REQUIRED)
-# Debian's Ceres was built against ATLAS and names libf77blas/libatlas in its link
-# interface; linked first, they take every BLAS symbol, CHOLMOD's too (ATLAS's
-# reference triangular solves made our forward/back solves about 2x slower). Keep the
-# generic libblas.so.3 / liblapack.so.3, which Debian's alternatives point at OpenBLAS.
-get_target_property(_ceres_libs Ceres::ceres INTERFACE_LINK_LIBRARIES)
-list(FILTER _ceres_libs EXCLUDE REGEX "lib(f77blas|atlas)\\.so$")
-set_target_properties(Ceres::ceres PROPERTIES INTERFACE_LINK_LIBRARIES "${_ceres_libs}")
-find_package(CHOLMOD REQUIRED)                    # cmake/FindCHOLMOD.cmake
-find_package(LAPACK REQUIRED)                     # the face Newton's dense LU (OpenBLAS)
 find_package(MPI COMPONENTS CXX)                  # sweeps; optional at build time
 
 add_compile_options(-Wall -Wextra -Wpedantic)
@@ -63,6 +44,7 @@ if(NOT GROOVE_GEOMETRY_ONLY)
   add_subdirectory(calibrate)
   add_subdirectory(optimize)
   add_subdirectory(app)
+  include(grooveInstall)  # the installable package: groove::groove, its config, groove.pc
 endif()
 
 if(GROOVE_BUILD_BENCHMARKS AND NOT GROOVE_GEOMETRY_ONLY)
@@ -90,4 +72,8 @@ endif()
 if(GROOVE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(GROOVE_BUILD_EXAMPLES AND NOT GROOVE_GEOMETRY_ONLY)
+  add_subdirectory(examples)
 endif()

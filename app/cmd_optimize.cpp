@@ -32,11 +32,27 @@
 #ifndef GROOVE_SOURCE_DIR
 #define GROOVE_SOURCE_DIR ""
 #endif
+#ifndef GROOVE_PLOT_DIR_FROM_BIN
+#define GROOVE_PLOT_DIR_FROM_BIN "../share/groove"
+#endif
 
 namespace groove::app {
 namespace {
 
 namespace fs = std::filesystem;
+
+// studies/fem/plot_trace.py: beside an installed binary (share/groove), else in the
+// source tree of a build-tree binary; empty when neither has it.
+std::string plotTraceScript() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed = exe.parent_path() / GROOVE_PLOT_DIR_FROM_BIN / "plot_trace.py";
+    if (fs::exists(installed)) return installed.string();
+  }
+  const fs::path source = fs::path(GROOVE_SOURCE_DIR) / "studies/fem/plot_trace.py";
+  return fs::exists(source) ? source.string() : std::string();
+}
 
 std::string num(double x) { return shortest(x); }
 nlohmann::json orNull(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
@@ -302,8 +318,8 @@ class OptimizeCommand : public Command {
       j["mesh"] = mesh_out_;
     }
     if (verify_ && !plot_.empty()) {
-      const std::string script = std::string(GROOVE_SOURCE_DIR) + "/studies/fem/plot_trace.py";
-      if (fs::exists(script) && fs::exists("/usr/bin/python3")) {
+      const std::string script = plotTraceScript();
+      if (!script.empty() && fs::exists("/usr/bin/python3")) {
         const std::string cmd = "/usr/bin/python3 '" + script + "' '" + fem.run_file + "' --out '" +
                                 plot_ + "' >/dev/null 2>&1";
         if (std::system(cmd.c_str()) == 0) j["plot"] = plot_;

@@ -3,6 +3,7 @@
 file(GLOB OPTIMIZE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(groove_optimize ${OPTIMIZE_SOURCES})
 add_library(groove::optimize ALIAS groove_optimize)
-target_include_directories(groove_optimize PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(groove_optimize PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(groove_optimize PUBLIC groove::calibrate groove::geometry
-                      PRIVATE NLopt::nlopt_cxx)
+                      PRIVATE groove::nlopt)

@@ -8,7 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-bash scripts/build.sh
+bash scripts/build.sh groove   # only the binary it runs
 mkdir -p out
 ./build/app/groove optimize --verify --out out/design.json --mesh-out out/design.msh \
   --plot out/design_trace.png --cache-dir out/runs-cache "$@"

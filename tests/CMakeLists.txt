@@ -76,3 +76,8 @@ if(TARGET groove AND EXISTS /usr/bin/python3)
                    $<TARGET_FILE:groove> ${CMAKE_CURRENT_BINARY_DIR}/schema_check
                    ${PROJECT_SOURCE_DIR}/docs/run-file.md)
 endif()
+
+# The installed package used from outside, and the version of a tree without git.
+if(TARGET groove)
+  add_subdirectory(install)
+endif()
