@@ -16,11 +16,13 @@ import sys
 REL_TOL = 1e-9
 
 
-def run(cmd, cwd):
+def run(cmd, cwd, echo=True):
+    """Runs cmd in cwd and returns its stdout (shown when echo, or when it fails)."""
     print("$", " ".join(cmd), flush=True)
     p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
-    sys.stdout.write(p.stdout)
-    sys.stderr.write(p.stderr)
+    if echo or p.returncode != 0:
+        sys.stdout.write(p.stdout)
+        sys.stderr.write(p.stderr)
     if p.returncode != 0:
         sys.exit(f"exit status {p.returncode}")
     return p.stdout
@@ -43,7 +45,7 @@ def same(name, ours, cli):
 def flat_block(example, groove, work):
     out = run([example], work)
     cli = json.loads(run([groove, "simulate", "--phi", "0", "--depth", "0", "--dx", "0.25",
-                          "--cycles", "6", "--json"], work))
+                          "--cycles", "6", "--json"], work, echo=False))
     return same("mu_M", value(out, r"^mu_M (\S+)$"), cli["mu_M"]) and \
         same("S_c", value(out, r"^S_c (\S+)$"), cli["S_c"])
 
@@ -59,17 +61,17 @@ def design(example, groove, work):
     # One of the example's runs against `groove simulate` with the same inputs.
     phi, depth, mu_M, S_c = fem[1]
     cli = json.loads(run([groove, "simulate", "--nx", "1", "--phi", phi, "--depth", depth, "--dx", "0.25",
-                          "--cycles", "6", "--json"], work))
+                          "--cycles", "6", "--json"], work, echo=False))
     ok = [falls, same("mu_M", mu_M, cli["mu_M"]), same("S_c", S_c, cli["S_c"])]
     # The calibration and the design from the example's FEM values (all 17 digits).
     with open(os.path.join(work, "fem.csv"), "w") as f:
         f.write("pext,phi,depth,L,mu_M,S_c\n")
         for phi, depth, mu_M, S_c in fem:
             f.write(f"0.003,{phi},{depth},4,{mu_M},{S_c}\n")
-    cal = json.loads(run([groove, "calibrate", "--table", "fem.csv", "--json"], work))
+    cal = json.loads(run([groove, "calibrate", "--table", "fem.csv", "--json"], work, echo=False))
     target = value(out, r"^target (\S+)$")
     opt = json.loads(run([groove, "optimize", "--target-mu", target, "--pext", "0.003",
-                          "--alpha", repr(cal["alpha"]), "--min-pillar", "0.5", "--json"], work))
+                          "--alpha", repr(cal["alpha"]), "--min-pillar", "0.5", "--json"], work, echo=False))
     nx, phi, depth = value(out, r"^design nx (\S+) phi (\S+) depth (\S+)")
     d = opt["design"]
     ok += [same("alpha", value(out, r"^alpha (\S+)$"), cal["alpha"]),
