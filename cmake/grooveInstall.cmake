@@ -1,6 +1,6 @@
 # The installable package. `cmake --install build [--prefix DIR]` puts in place
 #   bin/groove                         the command line
-#   lib/libgroove_{geometry,solver,calibrate,optimize}.a (.so with BUILD_SHARED_LIBS)
+#   lib/libgroove_{geometry,solver,calibrate,optimize}.a
 #   include/groove/                    the public headers; groove/groove.hpp has them all
 #   lib/cmake/groove/                  grooveConfig.cmake and its version file, the
 #                                      exported targets, the dependency look-up
@@ -67,8 +67,8 @@ install(FILES ${PROJECT_BINARY_DIR}/grooveConfig.cmake ${PROJECT_BINARY_DIR}/gro
 # groove.pc: the link line of groove::groove, read off the same targets: every item of
 # their link interfaces, imported targets replaced by their files, in an order where
 # each library comes before those it needs (static linking). Include directories come
-# from the public edges only (Eigen's); a shared build moves the dependencies to
-# Libs.private.
+# from the public edges only (Eigen's). The archives are static, so Libs carries the
+# dependencies too.
 function(_groove_pc_visit item public)
   string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" bare "${item}")
   if(NOT bare STREQUAL item)
@@ -151,11 +151,7 @@ endforeach()
 list(TRANSFORM includes PREPEND "-I")
 list(JOIN includes " " GROOVE_PC_CFLAGS)
 list(JOIN ours " " GROOVE_PC_LIBS)
-list(JOIN theirs " " GROOVE_PC_LIBS_PRIVATE)
-if(NOT BUILD_SHARED_LIBS)  # static archives need their dependencies on every link line
-  string(APPEND GROOVE_PC_LIBS " ${GROOVE_PC_LIBS_PRIVATE}")
-  set(GROOVE_PC_LIBS_PRIVATE "")
-endif()
+list(JOIN theirs " " GROOVE_PC_DEPENDENCY_LIBS)
 file(RELATIVE_PATH GROOVE_PC_PREFIX_FROM_PCDIR /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
 configure_file(${PROJECT_SOURCE_DIR}/cmake/groove.pc.in ${PROJECT_BINARY_DIR}/groove.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/groove.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
