@@ -36,9 +36,10 @@ set(_groove_sort_order "${CMAKE_FIND_PACKAGE_SORT_ORDER}")
 set(_groove_sort_direction "${CMAKE_FIND_PACKAGE_SORT_DIRECTION}")
 set(CMAKE_FIND_PACKAGE_SORT_ORDER NAME)
 set(CMAKE_FIND_PACKAGE_SORT_DIRECTION DEC)
-groove_dependency(NLopt CONFIG)
+find_package(NLopt CONFIG QUIET)  # caches NLopt_DIR, the config it took
 set(CMAKE_FIND_PACKAGE_SORT_ORDER "${_groove_sort_order}")
 set(CMAKE_FIND_PACKAGE_SORT_DIRECTION "${_groove_sort_direction}")
+groove_dependency(NLopt CONFIG)   # that config again, or the report that there is none
 if(NOT TARGET groove::nlopt)
   add_library(groove::nlopt INTERFACE IMPORTED)
   if(TARGET NLopt::nlopt_cxx)
