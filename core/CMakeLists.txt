@@ -4,5 +4,6 @@
 file(GLOB CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(groove_core ${CORE_SOURCES})
 add_library(groove::core ALIAS groove_core)
-target_include_directories(groove_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(groove_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(groove_core PUBLIC Eigen3::Eigen)
