@@ -29,16 +29,17 @@ foreach(layer ${GROOVE_TEST_LAYERS})
 endforeach()
 
 # The layers' link graph: a program of the reduced model or the design search links
-# no FEM (CHOLMOD, gmsh) and no HDF5; the calibration reads run files (HDF5) but links
-# no FEM. ldd of the test programs that link only those libraries.
+# no FEM (no groove::BlockModel, no gmsh, no CHOLMOD) and no HDF5; the calibration
+# reads run files (HDF5) and links Ceres (which brings its own CHOLMOD) but no FEM.
+# ldd and nm of the test programs that link only those libraries.
 if(NOT GROOVE_GEOMETRY_ONLY)
   foreach(check "test_reduced_model|cholmod|hdf5|gmsh" "test_design_search|cholmod|hdf5|gmsh"
-                "test_calibration|cholmod|gmsh")
+                "test_calibration|gmsh")
     string(REPLACE "|" ";" parts "${check}")
     list(POP_FRONT parts program)
     list(JOIN parts "|" forbidden)
     add_test(NAME links_${program}
-             COMMAND bash -c "ldd \"$1\" | grep -Ei '${forbidden}' && exit 1; ldd \"$1\" >/dev/null"
+             COMMAND bash -c "ldd \"$1\" >/dev/null || exit 1; ldd \"$1\" | grep -Ei '${forbidden}' && exit 1; nm -C \"$1\" | grep -q 'groove::BlockModel' && { echo links the FEM; exit 1; }; exit 0"
                      _ $<TARGET_FILE:${program}>)
   endforeach()
 endif()
