@@ -12,6 +12,7 @@
 
 #include "groove/geometry/parameter.hpp"
 #include "log.hpp"
+#include "mesh_input.hpp"
 #include "simulate_command.hpp"
 #include "stop_signals.hpp"
 #include "threads.hpp"
@@ -129,6 +130,11 @@ void SimulateCommand::setup(CLI::App& cmd) {
   r.addFlag("mesh", "full", &full_,
             "solve the full block (default: the half model x in [0, W/2]; every design is "
             "symmetric about x = W/2)");
+  r.add("mesh", "mesh", &mesh_file_,
+        "run this tetrahedral gmsh mesh (.msh 2.2 or 4.1) instead of a generated one: physical "
+        "groups volume, contact (z = 0), top, plate, symmetry for a half model (docs/meshes.md); "
+        "the mesh fixes L, W, H, nx, phi and depth, and a design flag given must agree with it")
+      ->type_name("FILE.msh");
   r.add("integrator", "integrator", &integrator_,
         "time integrator: implicit (TR-BDF2, adaptive) or explicit (the reference)");
   r.add("integrator", "tol", &implicit_.tol, "implicit: relative local-error tolerance", "-");
@@ -197,10 +203,18 @@ void SimulateCommand::setup(CLI::App& cmd) {
 AttributeMap SimulateCommand::resolve() {
   if (!resolved_) {
     validateAll();
-    if (resume_state_) checkResume(parameterAttributes(*reg_), resume_state_->parameters, ckpt_path_);
+    if (resume_state_) checkResume(attributes(), resume_state_->parameters, ckpt_path_);
   }
   resolved_ = true;
-  return parameterAttributes(*reg_);
+  return attributes();
+}
+
+// The registry's values and the mesh file's hash ("" for a generated mesh), so that
+// the run cache and a resume tell a changed file from the one that was run.
+AttributeMap SimulateCommand::attributes() const {
+  AttributeMap m = parameterAttributes(*reg_);
+  m["mesh_hash"] = mesh_input_.hash;
+  return m;
 }
 
 // A resume continues the same run: every input that changes what is computed
@@ -250,12 +264,20 @@ void SimulateCommand::validateAll() {
   reg_->applyConfig();
   if (!resume_.empty()) adoptResumeInputs();
   mesh_.half = !full_;
+  if (!mesh_file_.empty()) {
+    require("error-estimate", !error_estimate_, "needs a generated mesh (a second mesh of the same family); "
+                                                "with --mesh give the second mesh as a run of its own");
+    mesh_input_ = readMeshInput(mesh_file_, *reg_, design_);
+    mesh_.half = mesh_input_.mesh->half;
+  }
   const GrooveDesign g = design_.resolve(*reg_);
   material_.validate();
   friction_.validate();
   loading_.validate();
-  if (mesh_.dx == 0) applyDefaultMesh(g, mesh_, reg_->given("grading"), reg_->given("dx-max"));
-  validate(g, mesh_);
+  if (mesh_file_.empty()) {
+    if (mesh_.dx == 0) applyDefaultMesh(g, mesh_, reg_->given("grading"), reg_->given("dx-max"));
+    validate(g, mesh_);
+  }
   require("integrator", integrator_ == "explicit" || integrator_ == "implicit",
           "must be 'implicit' or 'explicit'");
   implicit_.single_solves = !double_solves_;
@@ -275,8 +297,8 @@ void SimulateCommand::validateAll() {
   sim_.analysis.v_rapid = 5.0 * loading_.V;
   sim_.analysis.validate();
   require("checkpoint-every", sim_.checkpoint_every_s, nonNegative());
-  require("mirror-output", !(mirror_output_ && full_),
-          "mirrors the half model; with --full the mesh is the whole block already");
+  require("mirror-output", !(mirror_output_ && !mesh_.half),
+          "mirrors the half model; with --full or a full --mesh the mesh is the whole block already");
   if (!resume_.empty() && out_.empty()) out_ = ckpt_path_.substr(0, ckpt_path_.size() - 5);
   if (!out_.empty()) requireWritable("out", out_);
   if (checkpoint_.empty() && !out_.empty()) checkpoint_ = resume_.empty() ? out_ + ".ckpt" : ckpt_path_;
@@ -305,6 +327,7 @@ RunSpec SimulateCommand::spec() const {
   s.friction = friction_;
   s.loading = loading_;
   s.mesh = mesh_;
+  s.given_mesh = mesh_input_.mesh;
   s.integrator = integrator_ == "explicit" ? IntegratorKind::Explicit : IntegratorKind::Implicit;
   s.implicit_options = implicit_;
   s.explicit_options = explicit_;
@@ -315,7 +338,7 @@ RunSpec SimulateCommand::spec() const {
   s.out = out_;
   s.checkpoint = checkpoint_;
   s.resume = resume_state_.get();
-  s.parameters = parameterAttributes(*reg_);
+  s.parameters = attributes();
   s.parameter_units = parameterUnits(*reg_);
   s.mirror_output = mirror_output_;
   s.check_resume = [now = s.parameters](const StateArchive& a, const std::string& path) {
@@ -420,6 +443,7 @@ void SimulateCommand::report(const RunResult& r) const {
   j["nodes"] = m.nodes;
   j["tetrahedra"] = m.tetrahedra;
   j["half"] = mesh_.half;
+  if (!mesh_file_.empty()) j["mesh"] = {{"file", mesh_file_}, {"hash", mesh_input_.hash}};
   j["relaxation"] = {{"iterations", m.relaxed.iterations}, {"unsettled", m.relaxed.unsettled},
                      {"slipping", m.relaxed.slipping}, {"open", m.relaxed.open},
                      {"FT_FN", m.relaxation_FT_FN}};

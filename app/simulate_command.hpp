@@ -9,6 +9,7 @@
 #include "common.hpp"
 #include "groove/solver/checkpoint.hpp"
 #include "groove/solver/run.hpp"
+#include "mesh_input.hpp"
 
 namespace groove::app {
 
@@ -32,6 +33,7 @@ class SimulateCommand : public Command {
 
  private:
   void validateAll();
+  AttributeMap attributes() const;
   void adoptResumeInputs();
   void report(const RunResult& r) const;
 
@@ -48,6 +50,8 @@ class SimulateCommand : public Command {
   double error_ratio_ = 1.5, error_order_ = 1.0;
   MeshOptions second_;
   bool double_solves_ = false;
+  std::string mesh_file_;
+  MeshInput mesh_input_;
   std::string integrator_ = "implicit", out_, snapshots_, checkpoint_, resume_, ckpt_path_;
   std::unique_ptr<StateArchive> resume_state_;
   int max_steps_ = 0, threads_ = 0;

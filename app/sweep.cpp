@@ -17,17 +17,6 @@ namespace groove::app {
 
 namespace fs = std::filesystem;
 
-std::string fnv1a64(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016" PRIx64, h);
-  return buf;
-}
-
 std::string canonicalInputs(const AttributeMap& resolved) {
   std::ostringstream s;
   for (const auto& [k, v] : resolved) {

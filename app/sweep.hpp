@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "groove/solver/run.hpp"
+#include "hash.hpp"
 #include "groove/solver/run_file.hpp"
 
 namespace groove::app {
@@ -47,7 +48,6 @@ class RunCache {
 /// The resolved-input text a key hashes: sorted name=value lines, without the
 /// output path, plus the code version.
 std::string canonicalInputs(const AttributeMap& resolved);
-std::string fnv1a64(const std::string& text);
 /// A sweep's [base] spelled out for sweep --write-config: every simulate parameter with
 /// its help and unit; those `base` sets as values, the others as commented defaults
 /// (defaults such as the mesh are resolved per case, from its phi).

@@ -91,6 +91,7 @@ Mesh extractMesh() {
   for (const auto& [dim, tag] : groups) {
     std::string name;
     gmsh::model::getPhysicalName(dim, tag, name);
+    if (name.empty()) name = group::nameOf(dim, tag);  // unnamed: known by its fixed number
     if (name.empty()) name = std::to_string(tag);
     std::vector<int> entities;
     gmsh::model::getEntitiesForPhysicalGroup(dim, tag, entities);
@@ -138,14 +139,19 @@ void loadMesh(const Mesh& mesh) {
     gmsh::model::mesh::addElementsByType(entity, type, tags, nodes);
   };
   add(volume, kTetrahedron, mesh.tets);
-  gmsh::model::setPhysicalName(3, gmsh::model::addPhysicalGroup(3, {volume}), group::volume);
+  gmsh::model::setPhysicalName(3, gmsh::model::addPhysicalGroup(3, {volume}, group::numberOf(group::volume)),
+                               group::volume);
 
-  for (const auto& [name, tris] : mesh.faces) {
-    if (tris.rows() == 0) continue;
-    const int surface = gmsh::model::addDiscreteEntity(2);
-    add(surface, kTriangle, tris);
-    gmsh::model::setPhysicalName(2, gmsh::model::addPhysicalGroup(2, {surface}), name);
-  }
+  // The groups of mesh.hpp under their fixed numbers first, then any other (a group
+  // read from a foreign file) under the next free number.
+  for (const bool known : {true, false})
+    for (const auto& [name, tris] : mesh.faces) {
+      if (tris.rows() == 0 || (group::numberOf(name) > 0) != known) continue;
+      const int surface = gmsh::model::addDiscreteEntity(2);
+      add(surface, kTriangle, tris);
+      const int tag = known ? group::numberOf(name) : -1;
+      gmsh::model::setPhysicalName(2, gmsh::model::addPhysicalGroup(2, {surface}, tag), name);
+    }
 }
 
 }  // namespace groove::detail

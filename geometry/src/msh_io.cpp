@@ -30,6 +30,17 @@ fs::path temporaryName(const fs::path& target) {
   name += ".tmp" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + ".msh";
   return target.parent_path() / name;
 }
+// A 3D physical group named "volume", or unnamed with its fixed number.
+bool hasVolumeGroup() {
+  gmsh::vectorpair groups;
+  gmsh::model::getPhysicalGroups(groups, 3);
+  for (const auto& [dim, tag] : groups) {
+    std::string name;
+    gmsh::model::getPhysicalName(dim, tag, name);
+    if (name == group::volume || (name.empty() && group::nameOf(dim, tag) == group::volume)) return true;
+  }
+  return false;
+}
 }  // namespace
 
 MshVersion parseMshVersion(const std::string& text) {
@@ -91,7 +102,17 @@ Mesh readMsh(const std::string& path) {
   } catch (...) {
     throw ParameterError("mesh", "parameter 'mesh' = '" + path + "': gmsh cannot read it");
   }
-  return detail::extractMesh();
+  if (!hasVolumeGroup())
+    throw ParameterError("mesh", "parameter 'mesh' = '" + path + "': no 3D physical group '" +
+                                     group::volume + "' (number " +
+                                     std::to_string(group::numberOf(group::volume)) + ") holds the tetrahedra");
+  try {
+    return detail::extractMesh();
+  } catch (const ParameterError& e) {
+    std::string why = e.what();
+    if (why.rfind("mesh: ", 0) == 0) why = why.substr(6);
+    throw ParameterError("mesh", "parameter 'mesh' = '" + path + "': " + why);
+  }
 }
 
 }  // namespace groove

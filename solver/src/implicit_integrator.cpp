@@ -20,6 +20,7 @@ void ImplicitOptions::validate() const {
   require("dt-initial", dt_initial, positive());
   require("dt-min", dt_min, positive());
   require("dt-max", dt_max, nonNegative());
+  require("fixed-dt", fixed_dt, nonNegative());
   require("cache", cache >= 1, "must be >= 1");
   require("rungs", rungs >= 1 && rungs <= 16, "must be in [1, 16]");
   require("refresh-ratio", refresh_ratio, halfOpen(0.0, 1.0));
@@ -51,7 +52,7 @@ ImplicitIntegrator::ImplicitIntegrator(const BlockModel& block, const Relaxation
   dofs_->classify(gap_);
   if (opt_.face_solver == "auto") opt_.face_solver = "dense";  // (see ImplicitOptions::face_solver)
   cache_ = std::make_unique<detail::FactorCache>(K_, C_, M_, *dofs_, opt_, stats_);
-  h_ = h_ref_ = opt_.dt_initial;
+  h_ = h_ref_ = opt_.fixed_dt > 0 ? opt_.fixed_dt : opt_.dt_initial;
   planMemory();
   newton_ = std::make_unique<detail::FaceNewton>(
       *dofs_, block.law(),
@@ -60,7 +61,7 @@ ImplicitIntegrator::ImplicitIntegrator(const BlockModel& block, const Relaxation
   const int ndof = block.numDofs();
   q_ = relaxed.u;
   v_ = Eigen::VectorXd::Zero(ndof);
-  a_ = v_;
+  a_ = relaxed.a.size() == ndof ? relaxed.a : v_;
   Kq_ = detail::symmetricProduct(K_, q_);
   Kv_ = v_;
   Cv_ = v_;
@@ -335,7 +336,15 @@ void ImplicitIntegrator::step() {
                       trbdf2::a * sg.Kq + trbdf2::b * Kq_, t_ + h, s1);
     }
     const double err = ok ? errorNorm(h, d, sg, s1) : INFINITY;
-    if (!ok || err > 1.0) {
+    const bool fixed = opt_.fixed_dt > 0;
+    if (!ok && fixed) {
+      std::ostringstream why;
+      why << "the contact-face Newton did not converge at step " << stats_.accepted + 1 << ", t = " << t_
+          << ", with the fixed step " << h;
+      diagnosis_ = why.str();
+      return;
+    }
+    if (!ok || (err > 1.0 && !fixed)) {
       ++stats_.rejected;
       h_ = quantize(ctl_.reject(h, err));
       if (h_ < opt_.dt_min) {
@@ -375,7 +384,7 @@ void ImplicitIntegrator::step() {
     ++stats_.accepted;
     // Grow by at least a factor 1.4 or not at all: every new rung is a factorization.
     const double proposal = quantize(std::min(ctl_.accept(h, err), opt_.dt_max));
-    h_ = proposal > h && proposal < 1.4 * h ? h : proposal;
+    h_ = fixed || (proposal > h && proposal < 1.4 * h) ? h : proposal;
     return;
   }
 }

@@ -40,13 +40,13 @@ class MeshRun {
     r.dx = mesh_options.dx;
     r.threads = omp_get_max_threads();
     if (stoppedBeforePush(r)) return r;  // before this mesh's turn came
-    const BlockModel block(generateMesh(spec_.design, mesh_options), spec_.design, spec_.material,
-                           spec_.friction, spec_.loading);
+    const BlockModel block(spec_.given_mesh ? Mesh(*spec_.given_mesh) : generateMesh(spec_.design, mesh_options),
+                           spec_.design, spec_.material, spec_.friction, spec_.loading);
     r.nodes = block.mesh().numNodes();
     r.tetrahedra = block.mesh().numTets();
     r.contact_nodes = long(block.contact().nodes.size());
-    say(format("mesh: %ld nodes, %ld tetrahedra%s", r.nodes, r.tetrahedra,
-               mesh_options.half ? " (half model)" : ""));
+    say(format("mesh: %ld nodes, %ld tetrahedra%s%s", r.nodes, r.tetrahedra,
+               block.mesh().half ? " (half model)" : "", spec_.given_mesh ? " from the mesh file" : ""));
     r.relaxed = relax(block);
     r.relaxation_FT_FN = r.relaxed.plate_force / block.normalForce();
     say(format("relaxation: %d iterations, %d of %ld contact nodes slip, %d open; F_T/F_N at U = 0: %.4f",
@@ -58,7 +58,7 @@ class MeshRun {
                   "push starts from the last equilibrium)", r.relaxed.unsettled));
     std::unique_ptr<Integrator> in = integrator(block, r);
     if (run_file) run_file->setMesh(block.mesh().nodes, block.mesh().tets.cast<long long>(), "Tetrahedron");
-    if (run_file && spec_.mirror_output && mesh_options.half) run_file->mirrorAbout(spec_.design.W / 2);
+    if (run_file && spec_.mirror_output && block.mesh().half) run_file->mirrorAbout(spec_.design.W / 2);
 
     StickSlipAnalysis analysis(opt.analysis);
     opt.stop_requested = stop_;
@@ -192,6 +192,9 @@ double richardsonError(double dx, double dx_second, double order, std::optional<
 
 RunResult simulate(const RunSpec& spec, RunObserver* observer) {
   const bool estimate = spec.error.enabled;
+  if (estimate && spec.given_mesh)
+    throw ParameterError("error-estimate", "parameter 'error-estimate': needs a generated mesh (a second "
+                                           "mesh of the same family); a given mesh has none");
   const RunScheduler scheduler(spec.threads);
   // A diverged first mesh has no error to estimate: its partner stops too.
   std::atomic<bool> abandon{false};

@@ -15,3 +15,5 @@ groove_add_test(test_concurrency SOURCES test_concurrency.cpp LIBS nlohmann_json
 add_dependencies(test_concurrency groove)
 groove_add_test(test_cli_output SOURCES test_cli_output.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_output groove)
+groove_add_test(test_user_mesh SOURCES test_user_mesh.cpp LIBS groove::solver Gmsh::Gmsh)
+add_dependencies(test_user_mesh groove)

@@ -48,7 +48,7 @@ const std::map<std::string, std::string> kTextBad = {
     {"out", "t.csv/x"},           {"mesh-out", "t.csv/x.msh"}, {"plot", "t.csv/x.png"},
     {"checkpoint", "t.csv/x.ckpt"}, {"cache-dir", "t.csv/cache"},
     {"calibration", "/no/such/alpha.json"}, {"config", "/no/such/config.toml"},
-    {"write-config", "t.csv/x.toml"},
+    {"write-config", "t.csv/x.toml"}, {"mesh", "/no/such/block.msh"},
     {"resume", "/no/such/run.h5"}, {"table", "/no/such/t.csv"}, {"runs", "/no/such/run.h5"}};
 
 std::vector<Flag> flags(const std::string& help) {

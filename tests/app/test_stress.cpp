@@ -1,7 +1,7 @@
 // The fast subset of the stability stress matrix (studies/stress/run.sh has the
 // whole one): parameters at the edges of their ranges on a coarse mesh. Each run
-// must keep a finite state and close its energy balance within 1%, or fail with a
-// diagnosis (what, where, at which step) and still leave a valid run file.
+// must keep a finite state and close its energy balance within 1%; a run that fails
+// must say what, where and at which step, and still leave a valid run file.
 #include <cmath>
 
 #include "cli_fixture.hpp"
@@ -42,14 +42,12 @@ TEST_P(StressRun, StaysFiniteAndConservesEnergy) {
   groove::checkRunFile(f.string(), "run");
   for (const char* d : {"/timeseries/FT_FN", "/timeseries/S_tilde", "/timeseries/v_max"})
     for (double x : groove::readDataset(f.string(), d)) ASSERT_TRUE(std::isfinite(x)) << d;
-  // The balance holds within 1%, or the run says from which step on it did not.
-  const std::string warning =
-      std::get<std::string>(groove::readAttribute(f.string(), "/summary", "energy_warning"));
-  if (attr(f, "energy_residual") >= 0.01) {
-    EXPECT_NE(warning.find("first did at"), std::string::npos) << "no diagnosis for an energy residual of "
-                                                            << attr(f, "energy_residual");
-    EXPECT_NE(r.err.find("energy balance"), std::string::npos) << r.err;
-  }
+  // The balance closes within 1% (measured: at most 4.4e-4, the loose tolerance's case);
+  // a run that misses it is a failure here, whatever it printed (a run that misses it
+  // must say so: ABrokenEnergyBalanceIsDiagnosed).
+  EXPECT_LT(attr(f, "energy_residual"), 0.01);
+  EXPECT_EQ(std::get<std::string>(groove::readAttribute(f.string(), "/summary", "energy_warning")), "");
+  EXPECT_EQ(r.err.find("energy balance"), std::string::npos) << r.err;
   const std::string why = std::get<std::string>(groove::readAttribute(f.string(), "/summary", "stop_reason"));
   // Either bulk slips with a finite mu_M, or steady sliding (no stick-slip to measure).
   if (why.find("steady sliding") == std::string::npos) {

@@ -51,6 +51,7 @@ class MshIo : public ::testing::Test {
 struct GmshView {
   std::size_t tets = 0, nodes = 0;
   std::set<std::string> groups;
+  std::map<std::string, std::pair<int, int>> numbers;  ///< name -> (dim, physical tag)
 };
 GmshView openWithGmsh(const fs::path& file) {
   gmsh::initialize(0, nullptr, false);
@@ -70,6 +71,7 @@ GmshView openWithGmsh(const fs::path& file) {
     std::string name;
     gmsh::model::getPhysicalName(dim, tag, name);
     v.groups.insert(name);
+    v.numbers[name] = {dim, tag};
   }
   gmsh::finalize();
   return v;
@@ -118,6 +120,37 @@ TEST_F(MshIo, GmshReadsBothVersionsWithTheGroups) {
     }
     EXPECT_EQ(listing(), (std::vector<std::string>{"m22.msh", "m41.msh"})) << "temporary files left";
   }
+}
+
+// The physical numbers of docs/meshes.md, whatever the mesh: full or half (the half has
+// a symmetry group more), flat (no groove group) or grooved, either file version.
+TEST_F(MshIo, PhysicalGroupNumbersAreFixed) {
+  const std::map<std::string, std::pair<int, int>> fixed = {
+      {"volume", {3, 1}}, {"contact", {2, 1}}, {"top", {2, 2}}, {"plate", {2, 3}},
+      {"symmetry", {2, 4}}, {"groove", {2, 5}}, {"free", {2, 6}}};
+  for (double phi : {0.0, 0.4})
+    for (bool half : {false, true})
+      for (MshVersion v : {MshVersion::v4_1, MshVersion::v2_2}) {
+        GrooveDesign g;
+        g.L = 0.5;
+        g.nx = 2;
+        g.phi = phi;
+        g.depth = 0.3;
+        MeshOptions o;
+        o.dx = 0.1;
+        o.half = half;
+        const fs::path file = dir_ / "m.msh";
+        writeMsh(generateMesh(g, o), file.string(), v);
+        const GmshView view = openWithGmsh(file);
+        SCOPED_TRACE(std::string(half ? "half" : "full") + (phi > 0 ? " grooved" : " flat"));
+        EXPECT_EQ(view.groups.count("symmetry"), half ? 1u : 0u);
+        EXPECT_EQ(view.groups.count("groove"), phi > 0 ? 1u : 0u);
+        for (const auto& [name, number] : view.numbers) {
+          ASSERT_TRUE(fixed.count(name)) << name;
+          EXPECT_EQ(number, fixed.at(name)) << name;
+          EXPECT_EQ(group::numberOf(name), number.second) << name;
+        }
+      }
 }
 
 TEST_F(MshIo, OverwritesAnExistingFile) {

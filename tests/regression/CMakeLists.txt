@@ -1,2 +1,4 @@
 groove_add_test(test_optimized_designs SOURCES test_optimized_designs.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_optimized_designs groove)
+groove_add_test(test_golden_trace SOURCES test_golden_trace.cpp LIBS groove::solver nlohmann_json::nlohmann_json)
+add_dependencies(test_golden_trace groove)

@@ -3,6 +3,7 @@ groove_add_test(test_solver_basics SOURCES test_friction_law.cpp test_time_contr
                 test_run_scheduler.cpp test_gmres.cpp
                 LIBS groove::solver)
 groove_add_test(test_block SOURCES test_block.cpp LIBS groove::solver)
+groove_add_test(test_creep_order SOURCES test_creep_order.cpp LIBS groove::solver)
 # FEM-layer tests live in their own folder.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fem/CMakeLists.txt)
   add_subdirectory(fem)

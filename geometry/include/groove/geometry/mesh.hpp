@@ -19,6 +19,21 @@ inline constexpr const char* top = "top";            ///< z = H, pressure P_ext
 inline constexpr const char* plate = "plate";        ///< y = 0, H/2 <= z <= H
 inline constexpr const char* symmetry = "symmetry";  ///< x = W/2 of the half model
 inline constexpr const char* free = "free";          ///< every other boundary face
+
+/// A group's gmsh physical number: fixed, whatever the mesh (full or half, flat or
+/// grooved), so that a .geo script or a post-processor may rely on it.
+struct Number {
+  const char* name;
+  int dim;  ///< 3: the tetrahedra; 2: boundary triangles
+  int tag;
+};
+inline constexpr Number numbers[] = {{volume, 3, 1},   {contact, 2, 1}, {top, 2, 2},
+                                     {plate, 2, 3},    {symmetry, 2, 4}, {groove, 2, 5},
+                                     {free, 2, 6}};
+/// The fixed number of a group (0 for a name groove does not know).
+int numberOf(const std::string& name);
+/// The name of the group numbered `tag` in dimension `dim` ("" if none).
+std::string nameOf(int dim, int tag);
 }  // namespace group
 
 using NodeArray = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;

@@ -45,6 +45,9 @@ struct ImplicitOptions {
   double dt_min = 1e-10;  ///< below this the run fails with a diagnosis
   double dt_max = 0;      ///< 0: L 1e-4 / V
   double t_ramp = -1;     ///< plate acceleration time; < 0: eta_t / E1
+  /// > 0: every step exactly this long, the error estimate ignored (a Newton failure
+  /// fails the run): for measuring the time order, not for runs. 0: adaptive.
+  double fixed_dt = 0;
   int cache = 48;         ///< factorizations kept (one per step size)
   int rungs = 2;          ///< step-size ladder 2^(k/rungs): rungs per doubling
   /// Newton stops at a full step below this x (V + max|v|); 0: tol / 1000, so that

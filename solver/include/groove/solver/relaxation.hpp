@@ -30,6 +30,10 @@ struct RelaxationResult {
   int slipping = 0, open = 0;
   int unsettled = 0;        ///< nodes still flipping when the active-set loop gave up (0: settled)
   double plate_force = 0;   ///< F_T at U = 0 (whole block)
+  /// The start's acceleration for the implicit integrator; empty: 0, as at this
+  /// equilibrium. A start off equilibrium (a load applied to a block at rest) gives
+  /// its own, M^-1 of the force, so that TR-BDF2 starts consistent and keeps order 2.
+  Eigen::VectorXd a;
 };
 
 struct RelaxationOptions {

@@ -8,6 +8,7 @@
 // and can stop the run (it then stops at its next checkpoint boundary, with a
 // checkpoint, and a later call with `resume` continues it bit for bit).
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -37,6 +38,10 @@ struct RunSpec {
   Friction friction;
   Loading loading;
   MeshOptions mesh;
+  /// A mesh to run instead of generating one from `mesh` (simulate --mesh FILE.msh,
+  /// read by readBlockMesh); `design` must then be the one it fixes (measureDesign).
+  /// No error estimate: a second mesh of the same family cannot be made from it.
+  std::shared_ptr<const Mesh> given_mesh;
   IntegratorKind integrator = IntegratorKind::Implicit;
   ImplicitOptions implicit_options;
   ExplicitOptions explicit_options;
