@@ -122,17 +122,61 @@ TEST_F(Cli, TheMemoryGuardRefusesARunThatCannotFitBeforeItsFirstStep) {
   EXPECT_EQ(m["cache"].get<int>(), 48);
 }
 
+// A short 3D run (flat block, H/4, three bulk slips): the run file holds what the run
+// reported and what its own trace says: the events are the peaks of its F_T/F_N(U),
+// each bulk slip is where S~ reaches 1, mu_M is the mean peak after the first cycle
+// (which starts from the relaxed state) while the run is not periodic, the trace
+// starts at the relaxation's F_T/F_N, and /parameters are the inputs.
 TEST_F(Cli, SimulateWritesTheRunFile) {
-  const Result r = run("theory --simulate --cycles 2 --phi 0 --out run.h5 --json");
+  const Result r = run("simulate --phi 0 --dx 0.25 --cycles 3 --u-max 0.12 --out run.h5 --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  EXPECT_EQ(j["simulation"]["cycles"].get<int>(), 2);
   const std::string path = (dir_ / "run.h5").string();
   EXPECT_NO_THROW(groove::checkRunFile(path, "run"));
-  EXPECT_EQ(groove::readDataset(path, "/events/mu_peak").size(), 2u);
-  EXPECT_EQ(std::get<double>(groove::readAttribute(path, "/summary", "mu_M")),
-            j["simulation"]["mu_M"].get<double>());
   EXPECT_TRUE(fs::exists(dir_ / "run.xdmf"));
+  auto summary = [&](const char* name) {
+    const auto a = groove::readAttribute(path, "/summary", name);
+    return std::holds_alternative<double>(a) ? std::get<double>(a) : double(std::get<long long>(a));
+  };
+  ASSERT_EQ(j["cycles"].get<int>(), 3) << j["stop_reason"];
+  EXPECT_EQ(summary("cycles"), 3);
+  ASSERT_EQ(summary("periodic"), 0) << "periodic after three cycles: mu_M is then another mean";
+  EXPECT_EQ(summary("mu_M"), j["mu_M"].get<double>());
+  EXPECT_EQ(std::get<double>(groove::readAttribute(path, "/parameters", "pext")), 0.003);
+  EXPECT_EQ(std::get<double>(groove::readAttribute(path, "/parameters", "dx")), 0.25);
+  EXPECT_EQ(std::get<std::string>(groove::readAttribute(path, "/parameters", "model")), "fem-3d");
+
+  const auto U = groove::readDataset(path, "/timeseries/U"), F = groove::readDataset(path, "/timeseries/FT_FN"),
+             S = groove::readDataset(path, "/timeseries/S_tilde");
+  const auto eU = groove::readDataset(path, "/events/U"), emu = groove::readDataset(path, "/events/mu_peak"),
+             eSc = groove::readDataset(path, "/events/S_c");
+  ASSERT_EQ(eU.size(), 3u);
+  EXPECT_EQ(F.front(), j["relaxation"]["FT_FN"].get<double>());
+  EXPECT_EQ(summary("mu_M"), (emu[1] + emu[2]) / 2);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(eU[k], j["events"][k]["U"].get<double>());
+    EXPECT_EQ(emu[k], j["events"][k]["mu_peak"].get<double>());
+    EXPECT_EQ(eSc[k], j["events"][k]["S_c"].get<double>());
+    // the cycle's samples: from the end of the last bulk slip (the lowest F_T/F_N after
+    // its onset) to this one's onset
+    std::size_t from = 0;
+    for (std::size_t i = 0; i < U.size() && U[i] < eU[k]; ++i)
+      if (k > 0 && U[i] > eU[k - 1] && (from == 0 || F[i] < F[from])) from = i;
+    double peak = 0;
+    std::size_t onset = from;
+    for (; onset < U.size() && U[onset] < eU[k]; ++onset) peak = std::max(peak, F[onset]);
+    // The peak is taken over every step, the trace holds a sample every L 1e-5 of U (or
+    // every 0.005 of S~): the sampled maximum lies below it by at most the rise of F_T/F_N
+    // over a sample, ~1e-4 here.
+    EXPECT_LE(peak, emu[k] + 1e-12) << "cycle " << k;
+    EXPECT_GE(peak, emu[k] - 1e-3) << "cycle " << k;
+    // a bulk slip is S~ reaching 1: the sample at its onset, after one below 1
+    ASSERT_LT(onset, U.size());
+    EXPECT_EQ(S[onset], 1.0) << "cycle " << k;
+    EXPECT_LT(S[onset - 1], 1.0) << "cycle " << k;
+    EXPECT_LE(eSc[k], 1.0);
+  }
+  for (std::size_t i = 1; i < U.size(); ++i) ASSERT_GE(U[i], U[i - 1]) << "sample " << i;
 }
 
 struct Bad {

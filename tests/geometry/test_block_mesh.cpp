@@ -66,14 +66,14 @@ TEST(BlockMesh, MeasuresTheDesignItWasGeneratedFrom) {
 
 TEST(BlockMesh, RefusesAMissingGroupNamingIt) {
   for (const char* name : {group::contact, group::top, group::plate}) {
-    Mesh m = mesh(design(3, 0.5, 0.5), true, 1.0 / 6);
+    Mesh m = mesh(design(1, 0.5, 0.5), true, 0.25);
     m.faces.erase(name);
     EXPECT_NE(refusal(m).find(std::string("'") + name + "'"), std::string::npos) << refusal(m);
   }
 }
 
 TEST(BlockMesh, RefusesAGroupOffItsPlaneNamingIt) {
-  const Mesh base = mesh(design(3, 0.5, 0.5), true, 1.0 / 6);
+  const Mesh base = mesh(design(1, 0.5, 0.5), true, 0.25);
   auto moved = [&](const char* name, int axis, double by) {
     Mesh m = base;
     m.nodes(m.faces.at(name)(0, 0), axis) += by;

@@ -150,9 +150,9 @@ TEST(ExplicitIntegrator, EnergyBalanceClosesOverAStickSlipCycle) {
   EXPECT_GT(e.viscous, 0.0);
   EXPECT_LT(e.relativeResidual(), 0.01) << "residual " << e.residual() << " of plate work "
                                         << e.plate_work;
-  const double mu = a.events()[0].mu_peak;
-  EXPECT_GT(mu, 0.1);
-  EXPECT_LT(mu, 0.38);
+  // The historic value of this run (fixed steps: no step control to flip). Round-off-sized changes move it by 6e-14 (P_ext (1 + 1e-13)),
+  // a 1e-3 change of mu_K by 1.1e-6, of mu_S by 1.1e-3; 1e-8 lies between.
+  EXPECT_NEAR(a.events()[0].mu_peak, 0.33164934612036057, 1e-8 * 0.3316);
 }
 
 TEST(ExplicitIntegrator, StableStepIsReportedAndTooLargeAStepDiverges) {
