@@ -134,7 +134,7 @@ void SimulateCommand::setup(CLI::App& cmd) {
         "run this tetrahedral gmsh mesh (.msh 2.2 or 4.1) instead of a generated one: physical "
         "groups volume, contact (z = 0), top, plate, symmetry for a half model (docs/meshes.md); "
         "the mesh fixes L, W, H, nx, phi and depth, and a design flag given must agree with it")
-      ->type_name("FILE.msh");
+      ->type_name("FILE");
   r.add("integrator", "integrator", &integrator_,
         "time integrator: implicit (TR-BDF2, adaptive) or explicit (the reference)");
   r.add("integrator", "tol", &implicit_.tol, "implicit: relative local-error tolerance", "-");
