@@ -2,12 +2,15 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <tuple>
 
+#include "groove/geometry/block_mesh.hpp"
 #include "groove/geometry/parameter.hpp"
 #include "groove/solver/checkpoint.hpp"
 #include "groove/solver/memory.hpp"
@@ -143,6 +146,19 @@ class MeshRun {
   std::function<bool()> stop_;
 };
 
+// F_N = P_ext L W and the reports take L and W from the design: a given mesh must be
+// the block the design describes (measureDesign), to the tolerance of checkBlockMesh.
+void checkGivenMesh(const RunSpec& spec) {
+  const GrooveDesign m = measureDesign(*spec.given_mesh);
+  const double tol = 1e-6 * std::max({m.L, m.W, m.H});
+  for (const auto& [name, mine, theirs] : {std::tuple{"L", spec.design.L, m.L}, std::tuple{"W", spec.design.W, m.W},
+                                           std::tuple{"H", spec.design.H, m.H}})
+    if (!(std::abs(mine - theirs) <= tol))
+      throw ParameterError(name, std::string("parameter '") + name + "' = " + std::to_string(mine) +
+                                     " is not the given mesh's (" + std::to_string(theirs) +
+                                     "): set the design to measureDesign(mesh)");
+}
+
 void writeRunFile(const RunSpec& spec, const RunResult& res, RunFile& file) {
   const MeshRunResult& m = res.first;
   const Energies& e = m.energies;
@@ -195,6 +211,7 @@ RunResult simulate(const RunSpec& spec, RunObserver* observer) {
   if (estimate && spec.given_mesh)
     throw ParameterError("error-estimate", "parameter 'error-estimate': needs a generated mesh (a second "
                                            "mesh of the same family); a given mesh has none");
+  if (spec.given_mesh) checkGivenMesh(spec);
   const RunScheduler scheduler(spec.threads);
   // A diverged first mesh has no error to estimate: its partner stops too.
   std::atomic<bool> abandon{false};
