@@ -79,11 +79,23 @@ def design(example, groove, work):
     return all(ok)
 
 
+def user_mesh(example, groove, work):
+    # The user's step: gmsh meshes the .geo (Debian's gmsh, installed with the build's
+    # dependencies); the example and the CLI run the same file.
+    here = os.path.dirname(os.path.abspath(__file__))
+    run(["gmsh", "-3", os.path.join(here, "ex3_block.geo"), "-o", "block.msh"], work, echo=False)
+    out = run([example, "block.msh"], work)
+    cli = json.loads(run([groove, "simulate", "--mesh", "block.msh", "--cycles", "2", "--json"], work,
+                         echo=False))
+    return same("mu_M", value(out, r"^mu_M (\S+)$"), cli["mu_M"]) and \
+        same("S_c", value(out, r"^S_c (\S+)$"), cli["S_c"])
+
+
 def main():
     name, example, groove, work = sys.argv[1:5]
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
-    check = {"ex1_flat_block": flat_block, "ex2_design": design}[name]
+    check = {"ex1_flat_block": flat_block, "ex2_design": design, "ex3_user_mesh": user_mesh}[name]
     sys.exit(0 if check(example, groove, work) else 1)
 
 
