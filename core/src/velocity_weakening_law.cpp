@@ -39,24 +39,15 @@ double VelocityWeakeningLaw::solveNode(double s_star, double k, const double* th
   return FrictionLaw::solveNode(s_star, k, theta);
 }
 
-void VelocityWeakeningLaw::traction(double fz, const Eigen::Vector2d& v, const double*, Eigen::Vector2d& F,
+void VelocityWeakeningLaw::traction(double fz, const Eigen::Vector2d& v, const double* theta, Eigen::Vector2d& F,
                                     Eigen::Matrix2d& J) const {
-  const double s = v.norm();
-  if (fz <= 0) {
-    F.setZero();
-    J.setZero();
-    return;
-  }
-  if (branch(s) == Branch::Static) {  // linear: no direction needed, exact at v = 0
+  if (fz > 0 && branch(v.norm()) == Branch::Static) {  // linear: no direction needed, exact at v = 0
     const double c = muE() * fz / f_.ve;
     F = -c * v;
     J = -c * Eigen::Matrix2d::Identity();
     return;
   }
-  const Eigen::Vector2d e = v / s;
-  const double strength = mu(s) * fz, dstrength = dmu(s) * fz;
-  F = -strength * e;
-  J = -(dstrength * e * e.transpose() + (strength / s) * (Eigen::Matrix2d::Identity() - e * e.transpose()));
+  FrictionLaw::traction(fz, v, theta, F, J);  // the formula, off the static branch
 }
 
 }  // namespace groove
