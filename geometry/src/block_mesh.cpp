@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "groove/core/parameter.hpp"
+#include "groove/geometry/mesh_stats.hpp"
 #include "groove/geometry/msh_io.hpp"
 
 namespace groove {
@@ -50,11 +51,6 @@ void requireOnPlane(const Mesh& mesh, const std::string& path, const char* name,
                                          "' must lie on " + plane + ", but has a node at " + "xyz"[axis] +
                                          " = " + num(x));
     }
-}
-
-double area(const Mesh& mesh, int a, int b, int c) {
-  const V3 pa = mesh.nodes.row(a), pb = mesh.nodes.row(b), pc = mesh.nodes.row(c);
-  return 0.5 * (pb - pa).cross(pc - pa).norm();
 }
 
 // The number of separate x-intervals the contact triangles cover.
@@ -145,10 +141,7 @@ GrooveDesign measureDesign(const Mesh& mesh) {
   g.L = box.hi.y();
   g.H = box.hi.z();
   g.W = half ? 2 * box.hi.x() : box.hi.x();
-  const TriArray& f = mesh.faces.at(group::contact);
-  double a = 0;
-  for (int r = 0; r < f.rows(); ++r) a += area(mesh, f(r, 0), f(r, 1), f(r, 2));
-  if (half) a *= 2;
+  const double a = (half ? 2 : 1) * groupArea(mesh, group::contact);
   g.phi = std::max(0.0, 1.0 - a / (g.L * g.W));
   if (g.phi < 1e-9) g.phi = 0;  // a flat block's contact area, up to round-off
   bool centre = false;

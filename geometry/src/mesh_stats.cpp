@@ -60,14 +60,21 @@ MeshStats meshStats(const Mesh& mesh) {
   s.h_min = n > 0 ? h_min : 0.0;
   s.h_max = h_max;
 
-  if (const auto it = mesh.faces.find(group::contact); it != mesh.faces.end()) {
-    const TriArray& t = it->second;
-    for (int r = 0; r < t.rows(); ++r) {
-      const V3 a = vec(X.row(t(r, 0)).data());
-      s.contact_area += 0.5 * (vec(X.row(t(r, 1)).data()) - a).cross(vec(X.row(t(r, 2)).data()) - a).norm();
-    }
-  }
+  s.contact_area = groupArea(mesh, group::contact);
   return s;
+}
+
+double groupArea(const Mesh& mesh, const char* group) {
+  const auto it = mesh.faces.find(group);
+  if (it == mesh.faces.end()) return 0.0;
+  const TriArray& t = it->second;
+  const auto& X = mesh.nodes;
+  double area = 0.0;
+  for (int r = 0; r < t.rows(); ++r) {
+    const V3 a = vec(X.row(t(r, 0)).data());
+    area += 0.5 * (vec(X.row(t(r, 1)).data()) - a).cross(vec(X.row(t(r, 2)).data()) - a).norm();
+  }
+  return area;
 }
 
 }  // namespace groove

@@ -337,8 +337,9 @@ void ImplicitIntegrator::step() {
       ok = solveStage(d, trbdf2::a * sg.q + trbdf2::b * q_, trbdf2::a * sg.v + trbdf2::b * v_,
                       trbdf2::a * sg.Kq + trbdf2::b * Kq_, t_ + h, s1);
     }
-    const double err = ok ? errorNorm(h, d, sg, s1) : INFINITY;
+    // A fixed step takes no error estimate (it would be one more solve a step, unused).
     const bool fixed = opt_.fixed_dt > 0;
+    const double err = !ok ? INFINITY : fixed ? 0.0 : errorNorm(h, d, sg, s1);
     if (!ok && fixed) {
       std::ostringstream why;
       why << "the contact-face Newton did not converge at step " << stats_.accepted + 1 << ", t = " << t_
@@ -346,7 +347,7 @@ void ImplicitIntegrator::step() {
       diagnosis_ = why.str();
       return;
     }
-    if (!ok || (err > 1.0 && !fixed)) {
+    if (!ok || err > 1.0) {
       ++stats_.rejected;
       h_ = quantize(ctl_.reject(h, err));
       if (h_ < opt_.dt_min) {
@@ -387,9 +388,10 @@ void ImplicitIntegrator::step() {
     t_ += h;
     h_last_ = h;
     ++stats_.accepted;
+    if (fixed) return;
     // Grow by at least a factor 1.4 or not at all: every new rung is a factorization.
     const double proposal = quantize(std::min(ctl_.accept(h, err), opt_.dt_max));
-    h_ = fixed || (proposal > h && proposal < 1.4 * h) ? h : proposal;
+    h_ = proposal > h && proposal < 1.4 * h ? h : proposal;
     return;
   }
 }

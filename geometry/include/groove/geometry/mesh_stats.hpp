@@ -22,6 +22,9 @@ struct MeshStats {
 /// Statistics of `mesh` in one pass over its tetrahedra (OpenMP).
 MeshStats meshStats(const Mesh& mesh);
 
+/// The area of a physical group's triangles (0 when the mesh has no such group).
+double groupArea(const Mesh& mesh, const char* group);
+
 /// Normalized radius ratio 3 r_in / r_circ of one tetrahedron: 1 for the regular one,
 /// 0 for a flat one. gmsh's split of a cube into 6 gives three shapes: 0.732, 0.717
 /// and 0.623 (the worst of a uniform mesh).
