@@ -116,8 +116,16 @@ nlohmann::json orNull(const std::optional<double>& x) { return x ? nlohmann::jso
 void SimulateCommand::setup(CLI::App& cmd) {
   reg_ = std::make_unique<ParamRegistry>(cmd);
   addThreadsOption(cmd, threads_);
-  auto& r = *reg_;
-  r.addConfigOption();
+  reg_->addConfigOption();
+  declare(*reg_);
+}
+
+void SimulateCommand::declareWithoutCommandLine() {
+  reg_ = std::make_unique<ParamRegistry>();
+  declare(*reg_);
+}
+
+void SimulateCommand::declare(ParamRegistry& r) {
   addBlockParameters(r, loading_, design_, material_, friction_);
   r.add("mesh", "dx", &mesh_.dx,
         "cell size at the contact face and plate edge (0: the default mesh: H/12, or finer "
@@ -130,11 +138,11 @@ void SimulateCommand::setup(CLI::App& cmd) {
   r.addFlag("mesh", "full", &full_,
             "solve the full block (default: the half model x in [0, W/2]; every design is "
             "symmetric about x = W/2)");
-  r.add("mesh", "mesh", &mesh_file_,
+  if (auto* o = r.add("mesh", "mesh", &mesh_file_,
         "run this tetrahedral gmsh mesh (.msh 2.2 or 4.1) instead of a generated one: physical "
         "groups volume, contact (z = 0), top, plate, symmetry for a half model (docs/meshes.md); "
-        "the mesh fixes L, W, H, nx, phi and depth, and a design flag given must agree with it")
-      ->type_name("FILE");
+        "the mesh fixes L, W, H, nx, phi and depth, and a design flag given must agree with it"))
+    o->type_name("FILE");
   r.add("integrator", "integrator", &integrator_,
         "time integrator: implicit (TR-BDF2, adaptive) or explicit (the reference)");
   r.add("integrator", "tol", &implicit_.tol, "implicit: relative local-error tolerance", "-");
@@ -225,9 +233,8 @@ bool SimulateCommand::whereNotWhat(const std::string& k) {
 }
 
 UnitMap SimulateCommand::units() {
-  CLI::App app;
   SimulateCommand c;
-  c.setup(app);
+  c.declareWithoutCommandLine();
   return parameterUnits(*c.reg_);
 }
 

@@ -70,9 +70,9 @@ void addDesign(ParamRegistry& reg, DesignInput& d) {
   reg.add("design", "H", &g.H, "block height H (z)", "length");
   reg.add("design", "nx", &g.nx, "number of pillars n_x (>= 1)");
   reg.add("design", "phi", &g.phi, "non-contact fraction phi = l_g n_x / W, 0 <= phi < 1", "-");
-  reg.add("design", "groove-width", &d.groove_width,
-          "groove width l_g (instead of phi); default: from phi", "length")
-      ->default_str("from phi");
+  if (auto* o = reg.add("design", "groove-width", &d.groove_width,
+                        "groove width l_g (instead of phi); default: from phi", "length"))
+    o->default_str("from phi");
   reg.add("design", "depth", &g.depth, "groove depth d, 0 <= d <= H", "length");
 }
 

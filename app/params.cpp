@@ -3,6 +3,8 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <climits>
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
@@ -34,19 +36,19 @@ std::string magnitudeError(double x) {
     return "magnitude outside the supported range [1e-100, 1e100] (or 0)";
   return {};
 }
+// Why `s` is not a value of real parameter `name` ("" when it is one).
+std::string realError(const std::string& name, const std::string& s) {
+  const std::string p = "parameter '" + name + "': ";
+  if (s.empty()) return p + "an empty value is not a number";
+  char* end = nullptr;
+  const double x = std::strtod(s.c_str(), &end);
+  if (end == s.c_str() || *end != '\0') return p + "'" + s + "' is not a number";
+  if (!std::isfinite(x)) return p + "'" + s + "' is not a finite number";
+  const std::string m = magnitudeError(x);
+  return m.empty() ? m : p + s + ": " + m;
+}
 CLI::Validator finiteNumber(const std::string& name) {
-  return CLI::Validator(
-      [name](std::string& s) -> std::string {
-        const std::string p = "parameter '" + name + "': ";
-        if (s.empty()) return p + "an empty value is not a number";
-        char* end = nullptr;
-        const double x = std::strtod(s.c_str(), &end);
-        if (end == s.c_str() || *end != '\0') return p + "'" + s + "' is not a number";
-        if (!std::isfinite(x)) return p + "'" + s + "' is not a finite number";
-        const std::string m = magnitudeError(x);
-        return m.empty() ? m : p + s + ": " + m;
-      },
-      "", "finite number");
+  return CLI::Validator([name](std::string& s) { return realError(name, s); }, "", "finite number");
 }
 CLI::Validator nonEmpty(const std::string& name) {
   return CLI::Validator(
@@ -59,46 +61,86 @@ CLI::Validator nonEmpty(const std::string& name) {
 
 CLI::Option* ParamRegistry::add(const std::string& section, const std::string& name,
                                 double* value, const std::string& help, const std::string& unit) {
-  auto* o = cmd_.add_option("--" + name, *value, withUnit(help, unit))
-                ->capture_default_str()
-                ->type_name("FLOAT")
-                ->check(finiteNumber(name))
-                ->group(section);
-  entries_.push_back({section, name, value, o, unit, *value});
+  CLI::Option* o = nullptr;
+  if (cmd_)
+    o = cmd_->add_option("--" + name, *value, withUnit(help, unit))
+            ->capture_default_str()
+            ->type_name("FLOAT")
+            ->check(finiteNumber(name))
+            ->group(section);
+  entries_.push_back({section, name, value, o, withUnit(help, unit), unit, *value});
   return o;
 }
 
 CLI::Option* ParamRegistry::add(const std::string& section, const std::string& name, int* value,
                                 const std::string& help) {
-  auto* o = cmd_.add_option("--" + name, *value, help)
-                ->capture_default_str()
-                ->type_name("INT")
-                ->check(nonEmpty(name))
-                ->group(section);
-  entries_.push_back({section, name, value, o, "", (long long)*value});
+  CLI::Option* o = nullptr;
+  if (cmd_)
+    o = cmd_->add_option("--" + name, *value, help)
+            ->capture_default_str()
+            ->type_name("INT")
+            ->check(nonEmpty(name))
+            ->group(section);
+  entries_.push_back({section, name, value, o, help, "", (long long)*value});
   return o;
 }
 
 CLI::Option* ParamRegistry::add(const std::string& section, const std::string& name,
                                 std::string* value, const std::string& help) {
-  auto* o = cmd_.add_option("--" + name, *value, help)->capture_default_str()->group(section);
-  entries_.push_back({section, name, value, o, "", *value});
+  CLI::Option* o = nullptr;
+  if (cmd_) o = cmd_->add_option("--" + name, *value, help)->capture_default_str()->group(section);
+  entries_.push_back({section, name, value, o, help, "", *value});
   return o;
 }
 
 CLI::Option* ParamRegistry::addFlag(const std::string& section, const std::string& name,
                                     bool* value, const std::string& help) {
-  auto* o = cmd_.add_flag("--" + name, *value, help)->group(section);
-  entries_.push_back({section, name, value, o, "", (long long)*value});
+  CLI::Option* o = nullptr;
+  if (cmd_) o = cmd_->add_flag("--" + name, *value, help)->group(section);
+  entries_.push_back({section, name, value, o, help, "", (long long)*value});
   return o;
 }
 
+void ParamRegistry::assign(const std::string& raw_key, const std::string& text) {
+  const std::string key = normalise(raw_key);
+  Entry* e = find(key);
+  if (!e)
+    throw ParameterError(key, "parameter '" + key + "' is not a parameter of this command (see --help)");
+  auto wrong = [&](const std::string& why) {
+    throw ParameterError(key, "parameter '" + key + "': '" + text + "' " + why);
+  };
+  std::visit(
+      [&](auto* p) {
+        using T = std::remove_pointer_t<decltype(p)>;
+        if constexpr (std::is_same_v<T, double>) {
+          const std::string why = realError(key, text);
+          if (!why.empty()) throw ParameterError(key, why);
+          *p = std::strtod(text.c_str(), nullptr);
+        } else if constexpr (std::is_same_v<T, int>) {
+          char* end = nullptr;
+          errno = 0;
+          const long long i = std::strtoll(text.c_str(), &end, 10);
+          if (text.empty() || *end != '\0') wrong("is not an integer");
+          if (errno == ERANGE || i < INT32_MIN || i > INT32_MAX) wrong("is not an integer of moderate size");
+          *p = int(i);
+        } else if constexpr (std::is_same_v<T, std::string>) {
+          *p = text;
+        } else {
+          if (text != "true" && text != "false") wrong("must be true or false");
+          *p = text == "true";
+        }
+      },
+      e->target);
+  // a switch left off is not given, as on the command line
+  e->assigned = !std::holds_alternative<bool*>(e->target) || text == "true";
+}
+
 void ParamRegistry::addConfigOption() {
-  cmd_.add_option("--config", config_path_,
+  cmd_->add_option("--config", config_path_,
                   "TOML file with any of these parameters (top level or in a table named after "
                   "the group: [material], [friction], ...); flags override it")
       ->type_name("FILE.toml");
-  cmd_.add_option("--write-config", write_config_path_,
+  cmd_->add_option("--write-config", write_config_path_,
                   "write every parameter of this command with its value (defaults, the config's "
                   "and the flags') as a TOML file for --config, and exit without running")
       ->type_name("FILE.toml");
@@ -113,7 +155,7 @@ ParamRegistry::Entry* ParamRegistry::find(const std::string& key) {
 bool ParamRegistry::given(const std::string& name) const {
   asked_.insert(name);
   for (const auto& e : entries_)
-    if (e.name == name) return e.option->count() > 0 || e.from_config;
+    if (e.name == name) return e.onCommandLine() || e.assigned;
   return false;
 }
 
@@ -140,7 +182,7 @@ void ParamRegistry::applyConfig() {
     if (!e || (!table.empty() && e->section != table) || key == "config" )
       throw ParameterError(key, "parameter '" + where + "' in " + config_path_ +
                                     " is not a parameter of this command (see --help)");
-    if (e->option->count() > 0) return;  // the flag wins
+    if (e->onCommandLine()) return;  // the flag wins
     auto wrong = [&](const char* want) {
       throw ParameterError(key, "parameter '" + key + "' in " + config_path_ + " must be " + want);
     };
@@ -174,7 +216,7 @@ void ParamRegistry::applyConfig() {
           }
         },
         e->target);
-    e->from_config = true;
+    e->assigned = true;
   };
 
   for (const auto& [k, node] : root) {
@@ -229,7 +271,7 @@ namespace groove::app {
 
 void ParamRegistry::adopt(const Values& m, const std::function<bool(const std::string&)>& skip) {
   for (auto& e : entries_) {
-    if (e.option->count() > 0 || e.from_config) continue;  // given: the caller checks it
+    if (e.onCommandLine() || e.assigned) continue;  // given: the caller checks it
     std::string key = e.name;
     std::replace(key.begin(), key.end(), '-', '_');
     auto it = m.find(key);
@@ -250,7 +292,7 @@ void ParamRegistry::adopt(const Values& m, const std::function<bool(const std::s
         },
         e.target);
     // (an input such as groove-width or grading changes what its default would have been)
-    e.from_config = differs;
+    e.assigned = differs;
   }
 }
 
@@ -290,12 +332,12 @@ std::string ParamRegistry::entryText(const Entry& e, bool commented) const {
         else return std::to_string(*p);
       },
       e.target);
-  return "# " + e.option->get_description() + "\n" + (commented ? "# " : "") + e.name + " = " + value + "\n";
+  return "# " + e.help + "\n" + (commented ? "# " : "") + e.name + " = " + value + "\n";
 }
 
 void ParamRegistry::writeConfig(const std::set<std::string>& commented) const {
   std::ostringstream out;
-  out << "# groove " << cmd_.get_name() << " parameters (read with --config FILE.toml; flags override it).\n"
+  out << "# groove " << (cmd_ ? cmd_->get_name() : std::string("command")) << " parameters (read with --config FILE.toml; flags override it).\n"
       << "# Units are consistent and user-chosen; [-] is dimensionless.\n";
   const Values now = values();
   std::vector<std::string> sections;

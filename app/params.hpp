@@ -1,8 +1,9 @@
 #pragma once
-// ParamRegistry: one table of every parameter a subcommand takes. It creates the
-// CLI11 flags (with units and defaults in --help), reads --config FILE.toml
-// (flags override the file; unknown keys and wrong types are refused), and
-// records which values were given explicitly.
+// ParamRegistry: one table of every parameter a subcommand takes. On a command
+// line it creates the CLI11 flags (with units and defaults in --help) and reads
+// --config FILE.toml (flags override the file; unknown keys and wrong types are
+// refused); without one, a program sets values by name (assign) with the same
+// checks. Either way it records which values were given explicitly.
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <map>
@@ -19,9 +20,13 @@ void writeTextFile(const std::string& path, const std::string& text, const std::
 
 class ParamRegistry {
  public:
-  explicit ParamRegistry(CLI::App& cmd) : cmd_(cmd) {}
+  /// The parameters of the command line `cmd`: each add() creates its flag.
+  explicit ParamRegistry(CLI::App& cmd) : cmd_(&cmd) {}
+  /// The parameters without a command line: values come from assign().
+  ParamRegistry() = default;
 
-  /// Adds --name for *value; `section` is the TOML table the key may live in.
+  /// Adds --name for *value (the flag, or nullptr without a command line); `section`
+  /// is the TOML table the key may live in.
   CLI::Option* add(const std::string& section, const std::string& name, double* value,
                    const std::string& help, const std::string& unit);
   CLI::Option* add(const std::string& section, const std::string& name, int* value,
@@ -34,6 +39,11 @@ class ParamRegistry {
   void addConfigOption();
   using Values = std::map<std::string, std::variant<double, long long, std::string>>;
 
+  /// Sets a parameter from its text, as its flag would (key with '-' or '_'): a
+  /// number is finite and of moderate magnitude, an integer whole, a switch
+  /// "true" or "false". It counts as given (a switch only when true). Throws
+  /// ParameterError naming the key when it is not a parameter or the text is wrong.
+  void assign(const std::string& key, const std::string& text);
   /// After CLI parsing: applies the config file to every value not given as a
   /// flag. Throws ParameterError on unknown keys, wrong types, unreadable files.
   void applyConfig();
@@ -63,14 +73,15 @@ class ParamRegistry {
   struct Entry {
     std::string section, name;
     std::variant<double*, int*, std::string*, bool*> target;
-    CLI::Option* option;
-    std::string unit;
+    CLI::Option* option;  ///< its flag (nullptr without a command line)
+    std::string help, unit;
     std::variant<double, long long, std::string> initial;  ///< the default, as added
-    bool from_config = false;  ///< set by the config file or adopted from a checkpoint
+    bool assigned = false;  ///< set by the config file, assign(), or adopted from a checkpoint
+    bool onCommandLine() const { return option && option->count() > 0; }
   };
   Entry* find(const std::string& key);
   std::string entryText(const Entry& e, bool commented) const;
-  CLI::App& cmd_;
+  CLI::App* cmd_ = nullptr;
   std::vector<Entry> entries_;
   std::string config_path_, write_config_path_;
   mutable std::set<std::string> asked_;  ///< the names given() was asked about

@@ -1,7 +1,8 @@
 #pragma once
-// groove simulate: the flags of a 3D FEM run and their validation; the run itself
-// is the library's simulate() (solver/run.hpp). The run cache builds its cases
-// through this command, so a case validates exactly as the command line does.
+// groove simulate: the parameters of a 3D FEM run and their validation; the run
+// itself is the library's simulate() (solver/run.hpp). The run cache sets a case's
+// parameters by name on the same table (no command line), so a case validates
+// exactly as the command line does.
 #include <memory>
 #include <string>
 
@@ -16,6 +17,8 @@ namespace groove::app {
 class SimulateCommand : public Command {
  public:
   void setup(CLI::App& cmd) override;
+  /// The parameters without a command line, for a program to assign() by name.
+  void declareWithoutCommandLine();
   int run() override;
   void setQuiet(bool q) override { quiet_ = q; }
   AttributeMap resolve() override;
@@ -30,8 +33,10 @@ class SimulateCommand : public Command {
   /// /parameters/units of a simulate run (the sweep index's columns).
   static UnitMap units();
   const ParamRegistry& registry() const { return *reg_; }
+  ParamRegistry& registry() { return *reg_; }
 
  private:
+  void declare(ParamRegistry& r);
   void validateAll();
   AttributeMap attributes() const;
   void adoptResumeInputs();

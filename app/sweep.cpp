@@ -1,7 +1,5 @@
 #include "sweep.hpp"
 
-#include <CLI/CLI.hpp>
-
 #include <algorithm>
 #include <cinttypes>
 #include <cmath>
@@ -41,37 +39,21 @@ std::string canonicalInputs(const AttributeMap& resolved) {
 }
 
 namespace {
-// A simulate command parsed from the case's flags (CLI11 wants them reversed).
-std::unique_ptr<SimulateCommand> parsedSimulate(CLI::App& app, const CaseInputs& c, const std::string& out,
-                                                bool resume = false) {
+// The simulate parameters of a case, set by name (no command line is built).
+std::unique_ptr<SimulateCommand> caseCommand(const CaseInputs& c, const std::string& out, bool resume = false) {
   auto cmd = std::make_unique<SimulateCommand>();
-  cmd->setup(app);
-  std::vector<std::string> args;
-  for (const auto& [k, v] : c) {
-    if (k == "label") continue;  // the index's name for the case, not an input
-    std::string flag = "--" + k;
-    std::replace(flag.begin(), flag.end(), '_', '-');  // mu_s and mu-s, as in --config files
-    if (v == "true") { args.push_back(flag); continue; }
-    if (v == "false") continue;
-    args.push_back(flag);
-    args.push_back(v);
-  }
-  if (!out.empty()) { args.push_back("--out"); args.push_back(out); }
-  if (resume) { args.push_back("--resume"); args.push_back(out); }
-  std::reverse(args.begin(), args.end());
-  try {
-    app.parse(args);
-  } catch (const CLI::ParseError& e) {
-    // CLI11 names the flag in its message.
-    throw ParameterError("case", std::string("sweep case: ") + e.what());
-  }
+  cmd->declareWithoutCommandLine();
+  ParamRegistry& reg = cmd->registry();
+  for (const auto& [k, v] : c)
+    if (k != "label") reg.assign(k, v);  // the index's name for the case, not an input
+  if (!out.empty()) reg.assign("out", out);
+  if (resume) reg.assign("resume", out);
   return cmd;
 }
 }  // namespace
 
 std::string baseTemplate(const CaseInputs& base) {
-  CLI::App app;
-  auto cmd = parsedSimulate(app, base, "");
+  auto cmd = caseCommand(base, "");
   std::set<std::string> active;
   for (const auto& kv : base) {
     std::string k = kv.first;
@@ -84,8 +66,7 @@ std::string baseTemplate(const CaseInputs& base) {
 RunCache::RunCache(std::string dir) : dir_(std::move(dir)) {}
 
 std::string RunCache::key(const CaseInputs& c) const {
-  CLI::App app;
-  auto cmd = parsedSimulate(app, c, "");
+  auto cmd = caseCommand(c, "");
   return fnv1a64(canonicalInputs(cmd->resolve()));
 }
 
@@ -125,10 +106,9 @@ CaseResult RunCache::run(const CaseInputs& c, RunObserver* observer) const {
   const std::string path = (fs::path(dir_) / "runs" / (k + ".h5")).string();
   // A case killed or interrupted earlier continues from its checkpoint.
   const bool resume = fs::exists(path + ".ckpt");
-  CLI::App app;
   std::unique_ptr<SimulateCommand> cmd;
   try {
-    cmd = parsedSimulate(app, c, path, resume);
+    cmd = caseCommand(c, path, resume);
     cmd->resolve();
   } catch (const ParameterError&) {
     if (!resume) throw;

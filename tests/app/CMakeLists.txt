@@ -17,3 +17,4 @@ groove_add_test(test_cli_output SOURCES test_cli_output.cpp LIBS nlohmann_json::
 add_dependencies(test_cli_output groove)
 groove_add_test(test_user_mesh SOURCES test_user_mesh.cpp LIBS groove::solver Gmsh::Gmsh)
 add_dependencies(test_user_mesh groove)
+groove_add_test(test_run_cache SOURCES test_run_cache.cpp LIBS groove_cli)
