@@ -143,6 +143,16 @@ void SimulateCommand::declare(ParamRegistry& r) {
         "groups volume, contact (z = 0), top, plate, symmetry for a half model (docs/meshes.md); "
         "the mesh fixes L, W, H, nx, phi and depth, and a design flag given must agree with it"))
     o->type_name("FILE");
+  r.add("contact", "normal-contact", &normal_contact_,
+        "the contact's normal condition: unilateral (u_z >= 0, a node pulled off the substrate "
+        "opens) or bilateral (u_z = 0 always; a node in tension carries no friction)");
+  r.add("relaxation", "relax-plate", &relax_plate_,
+        "the plate while the block relaxes under P_ext: held (in place, u_y = 0: the block "
+        "presses on it, F_T > 0 at U = 0) or free (brought to the relaxed block: no preload; "
+        "the push moves each plate node by U from where it relaxed)");
+  r.add("relaxation", "relax-friction", &relax_friction_,
+        "what holds the contact face while the block relaxes: static (Coulomb at mu_S) or none "
+        "(no interfacial shear: the state at rest of the regularised law, eq. mu_v)");
   r.add("integrator", "integrator", &integrator_,
         "time integrator: implicit (TR-BDF2, adaptive) or explicit (the reference)");
   r.add("integrator", "tol", &implicit_.tol, "implicit: relative local-error tolerance", "-");
@@ -174,6 +184,9 @@ void SimulateCommand::declare(ParamRegistry& r) {
         "-");
   r.add("integrator", "t-ramp", &explicit_.t_ramp,
         "time over which the plate accelerates to V (-1: eta_t/E1)", "time");
+  r.add("run", "slip-threshold", &slip_threshold_,
+        "S~ and S_c count a contact node as slipping above this speed (0: v_e, the end of the "
+        "law's static branch, as the paper does; a bulk slip is S~ reaching 1)", "velocity");
   r.add("run", "cycles", &sim_.cycles, "stop after this many bulk slips (0: no bound)");
   r.add("run", "u-max", &sim_.u_max, "stop at this plate displacement (0: no bound)", "length");
   r.add("run", "max-steps", &max_steps_, "stop after this many steps (0: no bound)");
@@ -287,9 +300,16 @@ void SimulateCommand::validateAll() {
   }
   require("integrator", integrator_ == "explicit" || integrator_ == "implicit",
           "must be 'implicit' or 'explicit'");
+  require("normal-contact", normal_contact_ == "unilateral" || normal_contact_ == "bilateral",
+          "must be 'unilateral' or 'bilateral'");
+  require("relax-plate", relax_plate_ == "held" || relax_plate_ == "free", "must be 'held' or 'free'");
+  require("relax-friction", relax_friction_ == "static" || relax_friction_ == "none",
+          "must be 'static' or 'none'");
   implicit_.single_solves = !double_solves_;
   implicit_.t_ramp = explicit_.t_ramp;  // --t-ramp is the drive's, for either integrator
   implicit_.validate();
+  require("slip-threshold", slip_threshold_ >= 0 && slip_threshold_ < friction_.vc,
+          "must be in [0, vc): a bulk slip is every node above it, and nodes reach v_c only in a fast slip");
   require("max-steps", max_steps_ >= 0, "must be >= 0");
   require("cycles", sim_.cycles >= 0, "must be >= 0");
   require("u-max", sim_.u_max, nonNegative());
@@ -335,6 +355,10 @@ RunSpec SimulateCommand::spec() const {
   s.loading = loading_;
   s.mesh = mesh_;
   s.given_mesh = mesh_input_.mesh;
+  s.relaxation.plate = relax_plate_ == "free" ? RelaxedPlate::Free : RelaxedPlate::Held;
+  s.relaxation.friction = relax_friction_ == "none" ? RelaxedFriction::None : RelaxedFriction::Static;
+  s.slip_threshold = slip_threshold_;
+  s.normal_contact = normal_contact_ == "bilateral" ? NormalContactKind::Bilateral : NormalContactKind::Unilateral;
   s.integrator = integrator_ == "explicit" ? IntegratorKind::Explicit : IntegratorKind::Implicit;
   s.implicit_options = implicit_;
   s.explicit_options = explicit_;

@@ -52,11 +52,12 @@ class SimulateCommand : public Command {
   ImplicitOptions implicit_;
   SimulationOptions sim_;
   bool full_ = false, quiet_ = false, resolved_ = false, error_estimate_ = false;
-  double error_ratio_ = 1.5, error_order_ = 1.0;
+  double error_ratio_ = 1.5, error_order_ = 1.0, slip_threshold_ = 0;
   MeshOptions second_;
   bool double_solves_ = false;
   std::string mesh_file_;
   MeshInput mesh_input_;
+  std::string relax_plate_ = "held", relax_friction_ = "static", normal_contact_ = "unilateral";
   std::string integrator_ = "implicit", out_, snapshots_, checkpoint_, resume_, ckpt_path_;
   std::unique_ptr<StateArchive> resume_state_;
   int max_steps_ = 0, threads_ = 0;

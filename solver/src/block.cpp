@@ -65,10 +65,11 @@ Sample BlockModel::observe(double t, double U, double plate_force, const Eigen::
   s.U = U;
   s.FT_FN = plate_force * reportFactor() / normalForce();
   double slip = 0, vmax = 0;
+  const double threshold = slipThreshold();
   for (std::size_t i = 0; i < contact_.nodes.size(); ++i) {
     const int n = contact_.nodes[i];
     const double vt = std::hypot(v[3 * n], v[3 * n + 1]);
-    if (law_->slipping(vt)) slip += contact_.area[i];
+    if (vt > threshold) slip += contact_.area[i];
     vmax = std::max(vmax, vt);
   }
   s.S_tilde = std::min(1.0, slip / contact_.total_area);

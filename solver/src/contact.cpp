@@ -10,4 +10,9 @@ NormalContact normalContact(double u_z, double vz_star, double dt, double m) {
   return {vz_star, 0.0, false};
 }
 
+NormalContact heldContact(double u_z, double vz_star, double dt, double m) {
+  const double v = -u_z / dt;
+  return {v, m * (v - vz_star) / dt, true};
+}
+
 }  // namespace groove

@@ -77,6 +77,7 @@ ExplicitIntegrator::ExplicitIntegrator(const BlockModel& block, const Relaxation
   const auto& mat = block.bulk().material();
   drive_ = PlateDrive{block.loading().V, opt_.t_ramp < 0 ? mat.etaT() / mat.E1() : opt_.t_ramp};
   u_ = relaxed.u;
+  for (int n : block.plateNodes()) plate_u0_.push_back(relaxed.u[3 * n + 1]);  // 0 when held
   v_ = Eigen::VectorXd::Zero(block.numDofs());
   a_ = v_;
   zero_ = v_;
@@ -107,9 +108,9 @@ void ExplicitIntegrator::step() {
   for (int n : block_.symmetryNodes()) v[3 * n] = 0.0;
   const double U1 = drive_.displacement(t_ + dt);
   double FT = 0, plate_power = 0;
-  for (int n : block_.plateNodes()) {
-    const int d = 3 * n + 1;
-    v[d] = (U1 - u_[d]) / dt;
+  for (std::size_t i = 0; i < block_.plateNodes().size(); ++i) {
+    const int d = 3 * block_.plateNodes()[i] + 1;
+    v[d] = (plate_u0_[i] + U1 - u_[d]) / dt;
     const double R = m[d] * (v[d] - vstar_[d]) / dt;
     FT += R;
     plate_power += R * v[d];
@@ -117,15 +118,17 @@ void ExplicitIntegrator::step() {
   const auto& c = block_.contact();
   const auto& law = block_.law();
   double friction_power = 0, contact_power = 0;
+  const bool opens = block_.contactOpens();
   for (std::size_t i = 0; i < c.nodes.size(); ++i) {
     const int n = c.nodes[i];
     const double mi = m[3 * n];
     // normal: no penetration of z = 0; tangential: friction implicit in the node's velocity
-    const NormalContact nc = normalContact(u_[3 * n + 2], v[3 * n + 2], dt, mi);
+    const NormalContact nc = opens ? normalContact(u_[3 * n + 2], v[3 * n + 2], dt, mi)
+                                   : heldContact(u_[3 * n + 2], v[3 * n + 2], dt, mi);
     v[3 * n + 2] = nc.v_z;
-    const double fz = nc.f_z;
+    const double fz = std::max(nc.f_z, 0.0);  // (bilateral: a node in tension carries no friction)
     fz_[i] = fz;
-    contact_power += fz * v[3 * n + 2];
+    contact_power += nc.f_z * v[3 * n + 2];
     const Eigen::Vector2d vs(v[3 * n], v[3 * n + 1]);
     const double s_star = vs.norm();
     const double s = law.solveNode(s_star, dt * fz / mi, law.nodeState(theta_, int(i)));
@@ -148,7 +151,8 @@ void ExplicitIntegrator::step() {
   }
   a_ = (v - a_) / dt;
   u_ += dt * v;
-  for (int n : block_.plateNodes()) u_[3 * n + 1] = U1;  // exactly U(t), not a sum of steps
+  for (std::size_t i = 0; i < block_.plateNodes().size(); ++i)  // exactly U(t), not a sum of steps
+    u_[3 * block_.plateNodes()[i] + 1] = plate_u0_[i] + U1;
   t_ += dt;
   ++steps_;
   FT_ = FT;

@@ -61,6 +61,8 @@ ImplicitIntegrator::ImplicitIntegrator(const BlockModel& block, const Relaxation
       stats_);
   const int ndof = block.numDofs();
   q_ = relaxed.u;
+  plate_u0_ = Eigen::VectorXd::Zero(ndof);  // where each plate node relaxed (0 when held)
+  for (int n : block.plateNodes()) plate_u0_[3 * n + 1] = relaxed.u[3 * n + 1];
   v_ = Eigen::VectorXd::Zero(ndof);
   a_ = relaxed.a.size() == ndof ? relaxed.a : v_;
   Kq_ = detail::symmetricProduct(K_, q_);
@@ -110,7 +112,7 @@ bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
   // (closed contact: u_z = 0). Every stage velocity is vk + w, w = 0 on them.
   Eigen::VectorXd vk = Eigen::VectorXd::Zero(q_.size());
   const double U = drive_.displacement(ts);
-  for (int k : known) vk[k] = ((mask[k] == DofConstraint::Plate ? U : 0.0) - qbase[k]) / d;
+  for (int k : known) vk[k] = ((mask[k] == DofConstraint::Plate ? plate_u0_[k] + U : 0.0) - qbase[k]) / d;
   // The unknown w = v - vk (zero on the known dofs) is found as a correction to the
   // guess w_g (out.v on the free dofs): the right-hand side is the stage residual at
   // v_g = vk + w_g, r = M (v_base - v_g) + d (f_p - C v_g - K (q_base + d v_g)),
@@ -286,7 +288,7 @@ std::vector<int> ImplicitIntegrator::switchContacts() {
   std::vector<int> landed;
   for (std::size_t i = 0; i < c.nodes.size(); ++i) {
     const int n = c.nodes[i];
-    if (gap_[i] == Gap::Closed && fz_[i] < 0) {
+    if (gap_[i] == Gap::Closed && fz_[i] < 0 && block_.contactOpens()) {
       gap_[i] = Gap::Open;
       switched = true;
     } else if (gap_[i] == Gap::Open && q_[3 * n + 2] < 0) {

@@ -5,6 +5,7 @@
 #include "sparse_util.hpp"
 
 #include <Eigen/CholmodSupport>
+#include <algorithm>
 #include <cmath>
 #include <mutex>
 #include <stdexcept>
@@ -55,13 +56,33 @@ class ConstrainedSolve {
   Eigen::CholmodSupernodalLLT<fem::SparseMatrix> chol_;
 };
 
-// Fixed dofs: the plate and symmetry constraints, u_z of closed contact nodes,
-// and u_x, u_y of the contact nodes marked stuck when `fix_stuck`.
+// Without friction nothing on the contact face holds the block in its plane: pin
+// the in-plane rigid modes that neither the plate (held) nor the symmetry face
+// holds, at plate nodes (the net in-plane load is zero, so the pins carry none):
+// y at the plate node of least x, x there too without a symmetry face, and then
+// the rotation about z by y at the plate node of largest x.
+void pinRigidModes(const BlockModel& block, const RelaxationOptions& opt, std::vector<char>& fixed) {
+  const auto& plate = block.plateNodes();
+  const auto& X = block.mesh().nodes;
+  auto byX = [&](int a, int b) { return X(a, 0) < X(b, 0); };
+  const int first = *std::min_element(plate.begin(), plate.end(), byX);
+  const int last = *std::max_element(plate.begin(), plate.end(), byX);
+  const bool symmetric = !block.symmetryNodes().empty();
+  if (opt.plate == RelaxedPlate::Free) fixed[3 * first + 1] = 1;
+  if (!symmetric) fixed[3 * first] = 1;
+  if (!symmetric && opt.plate == RelaxedPlate::Free) fixed[3 * last + 1] = 1;
+}
+
+// Fixed dofs: the symmetry constraint, the plate's (held, or pinned at one node
+// when nothing else holds the block in y), u_z of closed contact nodes, and u_x,
+// u_y of the contact nodes marked stuck when `fix_stuck`.
 std::vector<char> fixedDofs(const BlockModel& block, const std::vector<ContactState>& state,
-                            bool fix_stuck) {
+                            bool fix_stuck, const RelaxationOptions& opt) {
   const auto& mask = block.constraintMask();
   std::vector<char> fixed(mask.size());
-  for (std::size_t d = 0; d < mask.size(); ++d) fixed[d] = mask[d] != DofConstraint::Free;
+  for (std::size_t d = 0; d < mask.size(); ++d)
+    fixed[d] = mask[d] == DofConstraint::Symmetry || (mask[d] == DofConstraint::Plate && opt.plate == RelaxedPlate::Held);
+  if (opt.friction == RelaxedFriction::None) pinRigidModes(block, opt, fixed);
   const auto& nodes = block.contact().nodes;
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     if (state[i] == ContactState::Open) continue;
@@ -79,7 +100,9 @@ RelaxationResult relax(const BlockModel& block, const RelaxationOptions& opt) {
   const int nc = static_cast<int>(contact.nodes.size());
   // At rest a node carries up to the law's static limit (mu_S for the paper's law).
   const FrictionLaw& law = block.law();
-  const double mu_rest = law.staticLimit(law.nodeState(law.initialStates(1), 0));
+  const double mu_rest = opt.friction == RelaxedFriction::None
+                             ? 0.0
+                             : law.staticLimit(law.nodeState(law.initialStates(1), 0));
   const auto& mask = block.constraintMask();
   const Eigen::VectorXd& fp = block.pressureForce();
 
@@ -95,6 +118,9 @@ RelaxationResult relax(const BlockModel& block, const RelaxationOptions& opt) {
   for (int n : contact.nodes) kt += K.coeff(3 * n, 3 * n) + K.coeff(3 * n + 1, 3 * n + 1);
   kt *= opt.penalty / (2.0 * nc);
 
+  // The normal force friction acts on: a bilateral contact holds a node in tension
+  // down, and it carries no friction (unilateral: a closed node's f_z, as solved).
+  auto carried = [&](double fz) { return block.contactOpens() ? fz : std::max(fz, 0.0); };
   std::vector<int> springs;  // the tangential contact dofs
   for (int n : contact.nodes)
     for (int k = 0; k < 2; ++k) springs.push_back(3 * n + k);
@@ -104,7 +130,7 @@ RelaxationResult relax(const BlockModel& block, const RelaxationOptions& opt) {
     if (refactor) {
       std::vector<ContactState> state(nc);
       for (int i = 0; i < nc; ++i) state[i] = open[i] ? ContactState::Open : ContactState::Slipping;
-      r.factorizations += solver.factorize(K, fixedDofs(block, state, false), springs, kt);
+      r.factorizations += solver.factorize(K, fixedDofs(block, state, false, opt), springs, kt);
       refactor = false;
     }
     Eigen::VectorXd f = fp;
@@ -124,7 +150,7 @@ RelaxationResult relax(const BlockModel& block, const RelaxationOptions& opt) {
         continue;
       }
       const double fz = Ku[3 * n + 2] - fp[3 * n + 2];
-      if (fz < 0) {
+      if (fz < 0 && block.contactOpens()) {
         open[i] = 1;
         opened = true;
         r.f_t.row(i).setZero();
@@ -156,14 +182,15 @@ RelaxationResult relax(const BlockModel& block, const RelaxationOptions& opt) {
   // solve again: from the Uzawa sets this active-set loop needs a few rounds.
   Eigen::MatrixX2d dir = Eigen::MatrixX2d::Zero(nc, 2);
   for (int i = 0; i < nc; ++i)
-    if (r.state[i] == ContactState::Slipping) dir.row(i) = r.f_t.row(i) / r.f_t.row(i).norm();
+    if (r.state[i] == ContactState::Slipping && r.f_t.row(i).norm() > 0)  // (none without friction)
+      dir.row(i) = r.f_t.row(i) / r.f_t.row(i).norm();
   for (int round = 0;; ++round) {
-    r.factorizations += solver.factorize(K, fixedDofs(block, r.state, true), {}, 0.0);
+    r.factorizations += solver.factorize(K, fixedDofs(block, r.state, true, opt), {}, 0.0);
     for (int pass = 0; pass < 50; ++pass) {
       Eigen::VectorXd f = fp;
       for (int i = 0; i < nc; ++i)
         if (r.state[i] == ContactState::Slipping)
-          for (int k = 0; k < 2; ++k) f[3 * contact.nodes[i] + k] += mu_rest * r.f_z[i] * dir(i, k);
+          for (int k = 0; k < 2; ++k) f[3 * contact.nodes[i] + k] += mu_rest * carried(r.f_z[i]) * dir(i, k);
       r.u = solver.solve(f);
       const Eigen::VectorXd Ku = K * r.u;
       double change = 0, fz_max = 0;
@@ -174,7 +201,9 @@ RelaxationResult relax(const BlockModel& block, const RelaxationOptions& opt) {
         change = std::max(change, std::abs(fz - r.f_z[i]));
         fz_max = std::max(fz_max, fz);
         r.f_z[i] = fz;
-        for (int k = 0; k < 2; ++k) r.f_t(i, k) = Ku[3 * n + k] - fp[3 * n + k];
+        // (on the symmetry face the x reaction is the mirror half's, not friction)
+        for (int k = 0; k < 2; ++k)
+          r.f_t(i, k) = mask[3 * n + k] == DofConstraint::Free ? Ku[3 * n + k] - fp[3 * n + k] : 0.0;
       }
       if (change <= opt.tol * fz_max) break;
     }
@@ -182,7 +211,7 @@ RelaxationResult relax(const BlockModel& block, const RelaxationOptions& opt) {
     for (int i = 0; i < nc; ++i) {
       const int n = contact.nodes[i];
       const Eigen::Vector2d ft = r.f_t.row(i).transpose();
-      if (r.state[i] == ContactState::Stuck && ft.norm() > mu_rest * r.f_z[i] * (1 + 1e-12)) {
+      if (r.state[i] == ContactState::Stuck && ft.norm() > mu_rest * carried(r.f_z[i]) * (1 + 1e-12)) {
         r.state[i] = ContactState::Slipping;
         dir.row(i) = (ft / ft.norm()).transpose();
         ++flips;
@@ -203,6 +232,7 @@ RelaxationResult relax(const BlockModel& block, const RelaxationOptions& opt) {
       break;
     }
   }
+  if (!block.contactOpens()) r.f_z = r.f_z.cwiseMax(0.0);
   for (int i = 0; i < nc; ++i) {
     r.slipping += r.state[i] == ContactState::Slipping;
     r.open += r.state[i] == ContactState::Open;

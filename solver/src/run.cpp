@@ -43,14 +43,16 @@ class MeshRun {
     r.dx = mesh_options.dx;
     r.threads = omp_get_max_threads();
     if (stoppedBeforePush(r)) return r;  // before this mesh's turn came
-    const BlockModel block(spec_.given_mesh ? Mesh(*spec_.given_mesh) : generateMesh(spec_.design, mesh_options),
-                           spec_.design, spec_.material, spec_.friction, spec_.loading);
+    BlockModel block(spec_.given_mesh ? Mesh(*spec_.given_mesh) : generateMesh(spec_.design, mesh_options),
+                     spec_.design, spec_.material, spec_.friction, spec_.loading);
+    block.setSlipThreshold(spec_.slip_threshold);
+    block.setNormalContact(spec_.normal_contact);
     r.nodes = block.mesh().numNodes();
     r.tetrahedra = block.mesh().numTets();
     r.contact_nodes = long(block.contact().nodes.size());
     say(format("mesh: %ld nodes, %ld tetrahedra%s%s", r.nodes, r.tetrahedra,
                block.mesh().half ? " (half model)" : "", spec_.given_mesh ? " from the mesh file" : ""));
-    r.relaxed = relax(block);
+    r.relaxed = relax(block, spec_.relaxation);
     r.relaxation_FT_FN = r.relaxed.plate_force / block.normalForce();
     say(format("relaxation: %d iterations, %d of %ld contact nodes slip, %d open; F_T/F_N at U = 0: %.4f",
                r.relaxed.iterations, r.relaxed.slipping, r.contact_nodes, r.relaxed.open,

@@ -44,6 +44,7 @@ const std::map<std::string, std::string> kTextBad = {
     {"integrator", "bogus"},      {"objective", "bogus"},      {"fit", "bogus"},
     {"loss", "bogus"},            {"msh-version", "9.9"},      {"start", "bogus"},
     {"snapshot-u", "0.1,abc"},    {"shard", "3/2"},          {"face-solver", "bogus"},
+    {"relax-plate", "bogus"},     {"relax-friction", "bogus"}, {"normal-contact", "bogus"},
     // under a regular file: no directory can be made there, even by root
     {"out", "t.csv/x"},           {"mesh-out", "t.csv/x.msh"}, {"plot", "t.csv/x.png"},
     {"checkpoint", "t.csv/x.ckpt"}, {"cache-dir", "t.csv/cache"},

@@ -9,3 +9,4 @@ groove_add_test(test_creep_order SOURCES test_creep_order.cpp LIBS groove::solve
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fem/CMakeLists.txt)
   add_subdirectory(fem)
 endif()
+groove_add_test(test_relaxation_variants SOURCES test_relaxation_variants.cpp LIBS groove::solver)

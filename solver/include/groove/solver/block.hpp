@@ -30,6 +30,11 @@ enum class DofConstraint : char { Free = 0, Plate = 1, Symmetry = 2 };
 /// normal force and friction) or off it.
 enum class Gap : char { Closed = 0, Open = 1 };
 
+/// The contact's normal condition: unilateral (u_z >= 0: a node pulled off the
+/// substrate opens, as the paper writes) or bilateral (u_z = 0 always: a node in
+/// tension stays down and carries no friction; the variant without opening).
+enum class NormalContactKind : char { Unilateral = 0, Bilateral = 1 };
+
 /// A contact node's state in the relaxation: closed and stuck, closed and
 /// slipping at mu_S, or open (off the substrate).
 enum class ContactState : char { Stuck = 'c', Slipping = 's', Open = 'o' };
@@ -70,6 +75,13 @@ class BlockModel {
   /// v_max from the tangential velocities of the contact nodes. Shared by every
   /// integrator so that they measure the same thing.
   Sample observe(double t, double U, double plate_force, const Eigen::VectorXd& v) const;
+  /// The speed above which a contact node counts as slipping in S~ (0, the default:
+  /// the law's slipSpeed(), v_e for the paper's law, as the paper counts the slip region).
+  void setSlipThreshold(double v) { slip_threshold_ = v; }
+  double slipThreshold() const { return slip_threshold_ > 0 ? slip_threshold_ : law_->slipSpeed(); }
+  void setNormalContact(NormalContactKind k) { normal_contact_ = k; }
+  NormalContactKind normalContact() const { return normal_contact_; }
+  bool contactOpens() const { return normal_contact_ == NormalContactKind::Unilateral; }
   /// Kinetic and elastic energy of a state, whole block.
   double kineticEnergy(const Eigen::VectorXd& v) const;
   double elasticEnergy(const Eigen::VectorXd& u) const;
@@ -84,6 +96,8 @@ class BlockModel {
   ContactFace contact_;
   std::vector<int> plate_, symmetry_;
   std::vector<DofConstraint> mask_;
+  double slip_threshold_ = 0;
+  NormalContactKind normal_contact_ = NormalContactKind::Unilateral;
 };
 
 }  // namespace groove

@@ -14,5 +14,7 @@ struct NormalContact {
   bool closed;
 };
 NormalContact normalContact(double u_z, double vz_star, double dt, double m);
+/// Bilateral contact: the node is always landed on z = 0; f_z takes either sign.
+NormalContact heldContact(double u_z, double vz_star, double dt, double m);
 
 }  // namespace groove

@@ -14,6 +14,7 @@
 // from the friction: the node-local problem has one solution only while
 // m / dt > p A times the law's weakening slope ((mu_S - mu_K) / v_c for the paper's).
 #include <Eigen/Core>
+#include <vector>
 #include <string>
 
 #include "groove/core/plate_drive.hpp"
@@ -79,6 +80,7 @@ class ExplicitIntegrator : public Integrator {
   double dt_, t_ = 0;
   long steps_ = 0;
   Eigen::VectorXd u_, v_, a_, f_el_, f_v_, vstar_, fz_, zero_;
+  std::vector<double> plate_u0_;  // each plate node's relaxed u_y: the plate moves it by U
   Eigen::MatrixX2d ft_;
   Eigen::VectorXd theta_;  // the friction law's state per contact node
   double FT_ = 0;  // plate force of the last step (model, not whole block)

@@ -155,6 +155,7 @@ class ImplicitIntegrator : public Integrator {
   StepController ctl_;
   double t_ = 0, h_ = 0, h_last_ = 0, h_ref_ = 0;
   Eigen::VectorXd q_, v_, a_, fz_;
+  Eigen::VectorXd plate_u0_;  // the plate dofs' relaxed u_y: the plate moves them by U
   // K q_, K v_, C v_, updated with each step from the stages' products (two sparse
   // products a step instead of six); saved in checkpoints, so a resume is exact.
   Eigen::VectorXd Kq_, Kv_, Cv_;

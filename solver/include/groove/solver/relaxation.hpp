@@ -13,6 +13,16 @@
 // where a node sticks and |lambda| = mu_S f_z against the slip where it slips.
 // One sparse LDL^T factorization serves every iteration (plain active-set
 // switching between stick and slip cycles on coarse meshes).
+//
+// Two readings of the paper's "apply P_ext and relax the system to an
+// equilibrium" are options. The plate's only condition is du_y/dt = V, so it may
+// be brought to the relaxed block instead of holding it (plate Free: its face
+// relaxes like any free surface and F_T = 0 at U = 0; the push then moves each
+// plate node by U from where it relaxed). And under the paper's regularised law
+// (eq. mu_v) a static node carries mu_S f_z v / v_e, so the only state at rest is
+// one without interfacial shear (friction None: the limit of a long dynamic
+// relaxation; the y translation of a free block is pinned at one plate node,
+// which then carries no force).
 #include <Eigen/Core>
 #include <string>
 #include <vector>
@@ -36,7 +46,15 @@ struct RelaxationResult {
   Eigen::VectorXd a;
 };
 
+/// The plate during the relaxation: in place (u_y = 0) or brought to the relaxed block.
+enum class RelaxedPlate { Held, Free };
+/// The friction that holds the relaxed contact face: Coulomb at the law's static
+/// limit, or none (the shear-free state of the regularised law at rest).
+enum class RelaxedFriction { Static, None };
+
 struct RelaxationOptions {
+  RelaxedPlate plate = RelaxedPlate::Held;
+  RelaxedFriction friction = RelaxedFriction::Static;
   int max_iterations = 5000;
   double tol = 1e-10;  ///< converged when the stick displacement and the force change,
                        ///< relative to the largest normal force, fall below tol

@@ -18,6 +18,7 @@
 #include "groove/geometry/generator.hpp"
 #include "groove/solver/explicit_integrator.hpp"
 #include "groove/solver/implicit_integrator.hpp"
+#include "groove/solver/relaxation.hpp"
 #include "groove/solver/simulation.hpp"
 
 namespace groove {
@@ -42,6 +43,9 @@ struct RunSpec {
   /// read by readBlockMesh); `design` must then be the one it fixes (measureDesign).
   /// No error estimate: a second mesh of the same family cannot be made from it.
   std::shared_ptr<const Mesh> given_mesh;
+  RelaxationOptions relaxation;  ///< the plate and the friction during the relaxation
+  double slip_threshold = 0;     ///< S~ counts nodes faster than this (0: the law's v_e)
+  NormalContactKind normal_contact = NormalContactKind::Unilateral;
   IntegratorKind integrator = IntegratorKind::Implicit;
   ImplicitOptions implicit_options;
   ExplicitOptions explicit_options;

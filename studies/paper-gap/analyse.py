@@ -1,0 +1,136 @@
+"""The variant table of studies/paper-gap (variants.sh).
+
+  analyse.py run-of SWEEP_DIR LABEL PHI PEXT    the run file of that case
+  analyse.py u3 RUN.h5                          U_3 of the run's last cycle (Fig. 4's rule)
+  analyse.py table GAP_DIR U3_DIR OUT.json      the table (markdown on stdout) and its JSON
+
+Per run, from its stored trace: mu_M and S_c (the solver's), mu_max (the paper's
+definition: the largest F_T/F_N of each cycle before its bulk slip over every
+sample, rapid ones included, where the solver takes the quasi-static samples only),
+and the least F_T/F_N between one bulk slip's onset and the next (the minimum after
+a slip, Fig. 2), each a mean over the cycles the solver averages. Per variant and
+pressure, the slope of mu_M against S_c through the flat and the grooved block
+(the paper's eq. (muM_Sc): mu_S - mu_K = 0.28). From the U_3 snapshot of phi = d =
+0.5 at P_ext = 0.003: sigma_f / p averaged over the static (v <= v_e) and the
+slipping contact nodes (Fig. 8).
+"""
+import json
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "paper"))
+import paperlib as pl  # noqa: E402
+
+MU_S, MU_K = 0.38, 0.1
+
+
+def cycle_stats(run):
+    """(mu_max, minimum after the slip) per cycle from the trace."""
+    U, F = run.ts["U"], run.ts["FT_FN"]
+    onsets = list(run.events["U"])
+    mu_max, lows = [], []
+    start = 0
+    for k, u_on in enumerate(onsets):
+        on = int(np.searchsorted(U, u_on))
+        mu_max.append(float(F[start:on + 1].max()))
+        nxt = int(np.searchsorted(U, onsets[k + 1])) if k + 1 < len(onsets) else len(U)
+        lows.append(float(F[on:nxt].min()))
+        # the next cycle starts where F_T/F_N is least (the surface re-stuck)
+        start = on + int(np.argmin(F[on:nxt]))
+    return np.array(mu_max), np.array(lows)
+
+
+def run_row(run):
+    periodic = bool(int(run.summary.get("periodic", 0)))
+    mu_max, lows = cycle_stats(run)
+    row = dict(mu_M=run.mu_M, S_c=run.S_c, periodic=periodic, cycles=len(mu_max),
+               wall_s=float(run.summary.get("wall_s", float("nan"))))
+    if len(mu_max):
+        row["mu_max"] = pl.mean_over_last(mu_max, periodic)
+        # the last cycle's trace may end inside its slip: minima of complete cycles only
+        row["min_after_slip"] = pl.mean_over_last(lows[:-1] if len(lows) > 1 else lows, periodic)
+    return row
+
+
+def face_stress(run):
+    """sigma_f / p over the static and the slipping contact nodes at the run's one snapshot."""
+    s = run.snapshots[-1]
+    nodes = run.nodes
+    face = np.nonzero(np.abs(nodes[:, 2]) < 1e-12)[0]
+    W = run.num("W")
+    half = not int(run.p.get("full", 0))
+    x = nodes[face, 0]
+    mirror = np.nonzero(x < 0.5 * W - 1e-9)[0] if half else np.array([], dtype=int)
+
+    def field(name):
+        v = s[name][face, 0] if s[name].ndim == 2 else s[name][face]
+        return np.concatenate([v, v[mirror]])
+
+    v, r, p = field("slip_velocity"), field("sigma_f_over_p"), field("p")
+    closed = p > 0
+    static = closed & (v <= run.num("ve"))
+    slipping = closed & (v > run.num("ve"))
+    return dict(U3=s["U"], sigma_static=float(r[static].mean()) if static.any() else None,
+                sigma_slip=float(r[slipping].mean()) if slipping.any() else None,
+                static_fraction=float(static.sum() / max(closed.sum(), 1)))
+
+
+def table(gap_dir, u3_dir, out_json):
+    rows = {}
+    for r in pl.index(gap_dir):
+        if r["status"] not in ("done", "cached"):
+            continue
+        run = pl.Run(r["path"])
+        design = "flat" if run.num("phi") == 0 else "grooved"
+        rows.setdefault(r["label"], {}).setdefault(r["pext"], {})[design] = run_row(run)
+    stress = {}
+    if os.path.isfile(os.path.join(u3_dir, "index.csv")):
+        for r in pl.index(u3_dir):
+            if r["status"] in ("done", "cached"):
+                stress[r["label"]] = face_stress(pl.Run(r["path"]))
+    result = {}
+    print("| variant | P_ext | mu_M flat / grooved | S_c flat / grooved | slope | mu_max flat / grooved | "
+          "min after slip flat / grooved |")
+    print("|---|---|---|---|---|---|---|")
+    for label, by_p in rows.items():
+        result[label] = dict(by_pext=by_p, stress_U3=stress.get(label))
+        for pext, d in sorted(by_p.items()):
+            f, g = d.get("flat"), d.get("grooved")
+            if f and g and f["S_c"] != g["S_c"]:
+                d["slope"] = (f["mu_M"] - g["mu_M"]) / (f["S_c"] - g["S_c"])
+            fmt = lambda k, p=4: " / ".join("%.*f" % (p, x[k]) if x and k in x else "-" for x in (f, g))
+            print("| %s | %s | %s | %s | %s | %s | %s |" % (
+                label, pext, fmt("mu_M"), fmt("S_c", 3), "%.3f" % d["slope"] if "slope" in d else "-",
+                fmt("mu_max"), fmt("min_after_slip", 3)))
+    if stress:
+        print("\n| variant | U_3 | sigma_f/p static | sigma_f/p slipping | static share of the contact |")
+        print("|---|---|---|---|---|")
+        for label, s in stress.items():
+            print("| %s | %.4g | %s | %s | %.2f |" % (
+                label, s["U3"], "%.3f" % s["sigma_static"] if s["sigma_static"] is not None else "-",
+                "%.3f" % s["sigma_slip"] if s["sigma_slip"] is not None else "-", s["static_fraction"]))
+    with open(out_json, "w") as fh:
+        json.dump(result, fh, indent=1)
+
+
+def main(argv):
+    if argv[:1] == ["run-of"] and len(argv) == 5:
+        for r in pl.index(argv[1]):
+            if r["label"] == argv[2] and float(r["phi"]) == float(argv[3]) and float(r["pext"]) == float(argv[4]):
+                print(r["path"])
+                return 0
+        raise SystemExit("run-of: no case %s in %s" % (argv[2:], argv[1]))
+    if argv[:1] == ["u3"] and len(argv) == 2:
+        U, _ = pl.pick_snapshots(pl.Run(argv[1]))
+        print(repr(float(U[2])))
+        return 0
+    if argv[:1] == ["table"] and len(argv) == 4:
+        table(*argv[1:])
+        return 0
+    raise SystemExit(__doc__)
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
