@@ -69,12 +69,16 @@ def face_stress(run):
         return np.concatenate([v, v[mirror]])
 
     v, r, p = field("slip_velocity"), field("sigma_f_over_p"), field("p")
+    y = np.concatenate([nodes[face, 1], nodes[face, 1][mirror]])
     closed = p > 0
     static = closed & (v <= run.num("ve"))
     slipping = closed & (v > run.num("ve"))
+    opened = ~closed
     return dict(U3=s["U"], sigma_static=float(r[static].mean()) if static.any() else None,
                 sigma_slip=float(r[slipping].mean()) if slipping.any() else None,
-                static_fraction=float(static.sum() / max(closed.sum(), 1)))
+                static_fraction=float(static.sum() / max(closed.sum(), 1)),
+                open_nodes=int(opened.sum()), contact_nodes=int(len(p)),
+                open_y_max=float(y[opened].max()) if opened.any() else None)
 
 
 def table(gap_dir, u3_dir, out_json):
@@ -105,12 +109,14 @@ def table(gap_dir, u3_dir, out_json):
                 label, pext, fmt("mu_M"), fmt("S_c", 3), "%.3f" % d["slope"] if "slope" in d else "-",
                 fmt("mu_max"), fmt("min_after_slip", 3)))
     if stress:
-        print("\n| variant | U_3 | sigma_f/p static | sigma_f/p slipping | static share of the contact |")
-        print("|---|---|---|---|---|")
+        print("\n| variant | U_3 | sigma_f/p static | sigma_f/p slipping | static share of the closed contact | "
+              "open nodes (of the face's) | open up to y |")
+        print("|---|---|---|---|---|---|---|")
         for label, s in stress.items():
-            print("| %s | %.4g | %s | %s | %.2f |" % (
+            print("| %s | %.4g | %s | %s | %.2f | %d of %d | %s |" % (
                 label, s["U3"], "%.3f" % s["sigma_static"] if s["sigma_static"] is not None else "-",
-                "%.3f" % s["sigma_slip"] if s["sigma_slip"] is not None else "-", s["static_fraction"]))
+                "%.3f" % s["sigma_slip"] if s["sigma_slip"] is not None else "-", s["static_fraction"],
+                s["open_nodes"], s["contact_nodes"], "%.3f" % s["open_y_max"] if s["open_y_max"] is not None else "-"))
     with open(out_json, "w") as fh:
         json.dump(result, fh, indent=1)
 
