@@ -65,12 +65,12 @@ if(TARGET groove)
                    GROOVE=$<TARGET_FILE:groove>
                    bash -c "rm -rf \"$OUT\" && ${PROJECT_SOURCE_DIR}/studies/paper/traces.sh && for f in fig2_friction_trace.png fig4_slip_maps.png fig4_precursor.gif fig5_precursor_area.png fig8_stress_maps.png fig15_acceleration.png traces_summary.json; do test -s \"$OUT/$f\" || { echo missing $f; exit 1; }; done")
   set_tests_properties(study_traces_quick PROPERTIES TIMEOUT 600)
-  # the variant study on H/4: every variant, design and pressure in its table, and
+  # the variant study on H/4: every variant, design and pressure in its tables, and
   # on the grooved block the static region carries less than the slipping one (Fig. 8)
   add_test(NAME study_paper_gap_quick
            COMMAND ${CMAKE_COMMAND} -E env QUICK=1 OUT=${CMAKE_CURRENT_BINARY_DIR}/study_gap_quick
                    GROOVE=$<TARGET_FILE:groove>
-                   bash -c "rm -rf \"$OUT\" && ${PROJECT_SOURCE_DIR}/studies/paper-gap/variants.sh > /dev/null && /usr/bin/python3 -c \"import json,sys; j=json.load(open(sys.argv[1])); assert len(j) == 3, j.keys(); [(v['by_pext'][p]['flat']['mu_M'], v['by_pext'][p]['grooved']['mu_M'], v['by_pext'][p]['slope']) for v in j.values() for p in ('0.003', '0.006')]; s=[v['stress_U3'] for v in j.values()]; assert all(x['sigma_static'] < x['sigma_slip'] for x in s), s\" \"$OUT/paper_gap.json\"")
+                   bash -c "rm -rf \"$OUT\" && ${PROJECT_SOURCE_DIR}/studies/paper-gap/variants.sh > /dev/null && /usr/bin/python3 -c \"import json,sys; j=json.load(open(sys.argv[1])); g=j['paper_gap']; assert len(g) == 3, g.keys(); [(v[p]['flat']['mu_M'], v[p]['grooved']['mu_M'], v[p]['slope']) for k in ('paper_gap', 'paper_gap_fine', 'paper_gap_L2') for v in j[k].values() for p in ('0.003', '0.006')]; s=list(j['stress_U3'].values()); assert len(s) == 4 and all(x['sigma_static'] < x['sigma_slip'] for x in s), s\" \"$OUT/paper_gap.json\"")
   set_tests_properties(study_paper_gap_quick PROPERTIES TIMEOUT 600)
 endif()
 

@@ -2,13 +2,15 @@
 
   analyse.py run-of SWEEP_DIR LABEL PHI PEXT    the run file of that case
   analyse.py u3 RUN.h5                          U_3 of the run's last cycle (Fig. 4's rule)
-  analyse.py table GAP_DIR U3_DIR OUT.json      the table (markdown on stdout) and its JSON
+  analyse.py table OUT.json U3_DIR SWEEP_DIR... the tables (markdown on stdout) and their JSON
 
 Per run, from its stored trace: mu_M and S_c (the solver's), mu_max (the paper's
 definition: the largest F_T/F_N of each cycle before its bulk slip over every
 sample, rapid ones included, where the solver takes the quasi-static samples only),
 and the least F_T/F_N between one bulk slip's onset and the next (the minimum after
-a slip, Fig. 2), each a mean over the cycles the solver averages. Per variant and
+a slip, Fig. 2), and S_c's two halves (S~ at the onset's last slow sample, the
+largest BRP peak), each a mean over the cycles the solver averages. (The trace keeps a
+sample when F_T/F_N moves by 1e-3, so mu_max and the minimum are good to about that.) Per variant and
 pressure, the slope of mu_M against S_c through the flat and the grooved block
 (the paper's eq. (muM_Sc): mu_S - mu_K = 0.28). From the U_3 snapshot of phi = d =
 0.5 at P_ext = 0.003: sigma_f / p averaged over the static (v <= v_e) and the
@@ -49,6 +51,9 @@ def run_row(run):
                wall_s=float(run.summary.get("wall_s", float("nan"))))
     if len(mu_max):
         row["mu_max"] = pl.mean_over_last(mu_max, periodic)
+        # S_c by either half of the BRP rule: the onset's slow extent, the largest BRP peak
+        row["S_onset"] = pl.mean_over_last(np.asarray(run.events["S_onset"]), periodic)
+        row["S_brp_max"] = pl.mean_over_last(np.asarray(run.events["S_brp_max"]), periodic)
         # the last cycle's trace may end inside its slip: minima of complete cycles only
         row["min_after_slip"] = pl.mean_over_last(lows[:-1] if len(lows) > 1 else lows, periodic)
     return row
@@ -81,36 +86,56 @@ def face_stress(run):
                 open_y_max=float(y[opened].max()) if opened.any() else None)
 
 
-def table(gap_dir, u3_dir, out_json):
+def variant_rows(sweep_dir):
     rows = {}
-    for r in pl.index(gap_dir):
+    for r in pl.index(sweep_dir):
         if r["status"] not in ("done", "cached"):
             continue
         run = pl.Run(r["path"])
         design = "flat" if run.num("phi") == 0 else "grooved"
         rows.setdefault(r["label"], {}).setdefault(r["pext"], {})[design] = run_row(run)
+    for by_p in rows.values():
+        for d in by_p.values():
+            f, g = d.get("flat"), d.get("grooved")
+            if f and g and f["S_c"] != g["S_c"]:
+                d["slope"] = (f["mu_M"] - g["mu_M"]) / (f["S_c"] - g["S_c"])
+    return rows
+
+
+def print_rows(name, rows):
+    print("\n%s\n" % name)
+    print("| variant | P_ext | mu_M flat / grooved | S_c flat / grooved | slope | mu_max flat / grooved | "
+          "min after slip flat / grooved | S_onset flat / grooved | largest BRP flat / grooved |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for label, by_p in rows.items():
+        for pext, d in sorted(by_p.items()):
+            f, g = d.get("flat"), d.get("grooved")
+
+            def fmt(k, p=4):
+                return " / ".join(("%.*f" % (p, x[k]) + ("" if x["periodic"] else "*")) if x and k in x else "-"
+                                  for x in (f, g))
+            print("| %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+                label, pext, fmt("mu_M"), fmt("S_c", 3), "%.3f" % d["slope"] if "slope" in d else "-",
+                fmt("mu_max"), fmt("min_after_slip", 3), fmt("S_onset", 3), fmt("S_brp_max", 3)))
+
+
+def table(out_json, u3_dir, *sweep_dirs):
+    result = {}
+    for sweep_dir in sweep_dirs:
+        name = os.path.basename(os.path.normpath(sweep_dir))
+        if not os.path.isfile(os.path.join(sweep_dir, "index.csv")):
+            continue
+        result[name] = variant_rows(sweep_dir)
+        print_rows(name, result[name])
     stress = {}
     if os.path.isfile(os.path.join(u3_dir, "index.csv")):
         for r in pl.index(u3_dir):
             if r["status"] in ("done", "cached"):
                 stress[r["label"]] = face_stress(pl.Run(r["path"]))
-    result = {}
-    print("| variant | P_ext | mu_M flat / grooved | S_c flat / grooved | slope | mu_max flat / grooved | "
-          "min after slip flat / grooved |")
-    print("|---|---|---|---|---|---|---|")
-    for label, by_p in rows.items():
-        result[label] = dict(by_pext=by_p, stress_U3=stress.get(label))
-        for pext, d in sorted(by_p.items()):
-            f, g = d.get("flat"), d.get("grooved")
-            if f and g and f["S_c"] != g["S_c"]:
-                d["slope"] = (f["mu_M"] - g["mu_M"]) / (f["S_c"] - g["S_c"])
-            fmt = lambda k, p=4: " / ".join("%.*f" % (p, x[k]) if x and k in x else "-" for x in (f, g))
-            print("| %s | %s | %s | %s | %s | %s | %s |" % (
-                label, pext, fmt("mu_M"), fmt("S_c", 3), "%.3f" % d["slope"] if "slope" in d else "-",
-                fmt("mu_max"), fmt("min_after_slip", 3)))
+    result["stress_U3"] = stress
     if stress:
-        print("\n| variant | U_3 | sigma_f/p static | sigma_f/p slipping | static share of the closed contact | "
-              "open nodes (of the face's) | open up to y |")
+        print("\n| variant | U_3 | sigma_f/p static | sigma_f/p slipping | static share of the pressed contact | "
+              "nodes without pressure (of the face's) | up to y |")
         print("|---|---|---|---|---|---|---|")
         for label, s in stress.items():
             print("| %s | %.4g | %s | %s | %.2f | %d of %d | %s |" % (
@@ -132,7 +157,7 @@ def main(argv):
         U, _ = pl.pick_snapshots(pl.Run(argv[1]))
         print(repr(float(U[2])))
         return 0
-    if argv[:1] == ["table"] and len(argv) == 4:
+    if argv[:1] == ["table"] and len(argv) >= 4:
         table(*argv[1:])
         return 0
     raise SystemExit(__doc__)
