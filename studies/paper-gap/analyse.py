@@ -1,8 +1,11 @@
 """The variant table of studies/paper-gap (variants.sh).
 
   analyse.py run-of SWEEP_DIR LABEL PHI PEXT    the run file of that case
+  analyse.py runs-of SWEEP_DIR LABEL            the run files of a variant, one a line
   analyse.py u3 RUN.h5                          U_3 of the run's last cycle (Fig. 4's rule)
-  analyse.py table OUT.json U3_DIR SWEEP_DIR... the tables (markdown on stdout) and their JSON
+  analyse.py table OUT.json U3_DIR SWEEP_DIR... [--alpha DIR]
+                                                the tables (markdown on stdout) and their JSON;
+                                                DIR holds calibrate's JSON per variant
 
 Per run, from its stored trace: mu_M and S_c (the solver's), mu_max (the paper's
 definition: the largest F_T/F_N of each cycle before its bulk slip over every
@@ -119,7 +122,24 @@ def print_rows(name, rows):
                 fmt("mu_max"), fmt("min_after_slip", 3), fmt("S_onset", 3), fmt("S_brp_max", 3)))
 
 
+def alpha_table(alpha_dir):
+    out = {}
+    for name in sorted(os.listdir(alpha_dir)):
+        with open(os.path.join(alpha_dir, name)) as fh:
+            j = json.load(fh)
+        out[name[:-5].replace("_", "/")] = dict(alpha=j["alpha"], ci95=j["ci95"], residual_rms=j["residual_rms"])
+    print("\n| variant | alpha (4 runs) | 95% interval | residual rms |")
+    print("|---|---|---|---|")
+    for label, a in out.items():
+        print("| %s | %.3f | [%.3f, %.3f] | %.3f |" % (label, a["alpha"], a["ci95"][0], a["ci95"][1], a["residual_rms"]))
+    return out
+
+
 def table(out_json, u3_dir, *sweep_dirs):
+    alpha_dir = None
+    if "--alpha" in sweep_dirs:
+        i = sweep_dirs.index("--alpha")
+        alpha_dir, sweep_dirs = sweep_dirs[i + 1], sweep_dirs[:i] + sweep_dirs[i + 2:]
     result = {}
     for sweep_dir in sweep_dirs:
         name = os.path.basename(os.path.normpath(sweep_dir))
@@ -133,6 +153,8 @@ def table(out_json, u3_dir, *sweep_dirs):
             if r["status"] in ("done", "cached"):
                 stress[r["label"]] = face_stress(pl.Run(r["path"]))
     result["stress_U3"] = stress
+    if alpha_dir:
+        result["alpha"] = alpha_table(alpha_dir)
     if stress:
         print("\n| variant | U_3 | sigma_f/p static | sigma_f/p slipping | static share of the pressed contact | "
               "nodes without pressure (of the face's) | up to y |")
@@ -153,6 +175,11 @@ def main(argv):
                 print(r["path"])
                 return 0
         raise SystemExit("run-of: no case %s in %s" % (argv[2:], argv[1]))
+    if argv[:1] == ["runs-of"] and len(argv) == 3:
+        for r in pl.index(argv[1]):
+            if r["label"] == argv[2] and r["status"] in ("done", "cached"):
+                print(r["path"])
+        return 0
     if argv[:1] == ["u3"] and len(argv) == 2:
         U, _ = pl.pick_snapshots(pl.Run(argv[1]))
         print(repr(float(U[2])))

@@ -74,4 +74,12 @@ designs() {  # the [[case]] tables of one variant
   printf '[[case]]\nlabel = "default, FINE_DX"\nphi = 0.5\ndepth = 0.5\npext = 0.003\nsnapshot-u = "%s"\ndx = %s\n' \
     "$("$PY" "$GAP/analyse.py" u3 "$run")" "$FINE_DX"
 } | sweep paper_gap_u3
-"$PY" "$GAP/analyse.py" table "$OUT/paper_gap.json" "$OUT/paper_gap_u3" "$OUT/paper_gap" "$OUT/paper_gap_fine" "$OUT/paper_gap_L2"
+# alpha of the reduced model calibrated on each variant's four runs (L = 4, default mesh)
+mkdir -p "$OUT/paper_gap_alpha"
+for v in "${VARIANTS[@]}"; do
+  label="${v%%|*}"
+  mapfile -t files < <("$PY" "$GAP/analyse.py" runs-of "$OUT/paper_gap" "$label")
+  "$GROOVE" -q calibrate "${files[@]}" --out "$OUT/paper_gap_alpha/${label//\//_}.json"
+done
+"$PY" "$GAP/analyse.py" table "$OUT/paper_gap.json" "$OUT/paper_gap_u3" "$OUT/paper_gap" "$OUT/paper_gap_fine" "$OUT/paper_gap_L2" \
+  --alpha "$OUT/paper_gap_alpha"
