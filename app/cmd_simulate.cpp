@@ -153,6 +153,9 @@ void SimulateCommand::declare(ParamRegistry& r) {
   r.add("relaxation", "relax-friction", &relax_friction_,
         "what holds the contact face while the block relaxes: static (Coulomb at mu_S) or none "
         "(no interfacial shear: the state at rest of the regularised law, eq. mu_v)");
+  r.add("relaxation", "relax-time", &explicit_.t_hold,
+        "after the relaxation, hold the plate still this long while the block evolves under the "
+        "friction law, then push (a dynamic relaxation under the regularised law; 0: none)", "time");
   r.add("integrator", "integrator", &integrator_,
         "time integrator: implicit (TR-BDF2, adaptive) or explicit (the reference)");
   r.add("integrator", "tol", &implicit_.tol, "implicit: relative local-error tolerance", "-");
@@ -307,6 +310,8 @@ void SimulateCommand::validateAll() {
           "must be 'static' or 'none'");
   implicit_.single_solves = !double_solves_;
   implicit_.t_ramp = explicit_.t_ramp;  // --t-ramp is the drive's, for either integrator
+  require("relax-time", explicit_.t_hold, nonNegative());
+  implicit_.t_hold = explicit_.t_hold;
   implicit_.validate();
   require("slip-threshold", slip_threshold_ >= 0 && slip_threshold_ < friction_.vc,
           "must be in [0, vc): a bulk slip is every node above it, and nodes reach v_c only in a fast slip");

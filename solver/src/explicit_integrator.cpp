@@ -75,7 +75,7 @@ ExplicitIntegrator::ExplicitIntegrator(const BlockModel& block, const Relaxation
   stable_ = stableStep(block, relaxed.f_z, opt_.safety);
   dt_ = opt_.dt > 0 ? opt_.dt : stable_.dt;
   const auto& mat = block.bulk().material();
-  drive_ = PlateDrive{block.loading().V, opt_.t_ramp < 0 ? mat.etaT() / mat.E1() : opt_.t_ramp};
+  drive_ = PlateDrive{block.loading().V, opt_.t_ramp < 0 ? mat.etaT() / mat.E1() : opt_.t_ramp, opt_.t_hold};
   u_ = relaxed.u;
   for (int n : block.plateNodes()) plate_u0_.push_back(relaxed.u[3 * n + 1]);  // 0 when held
   v_ = Eigen::VectorXd::Zero(block.numDofs());

@@ -36,7 +36,7 @@ ImplicitIntegrator::ImplicitIntegrator(const BlockModel& block, const Relaxation
     : block_(block), opt_(opt) {
   opt_.validate();
   const auto& mat = block.bulk().material();
-  drive_ = PlateDrive{block.loading().V, opt_.t_ramp < 0 ? mat.etaT() / mat.E1() : opt_.t_ramp};
+  drive_ = PlateDrive{block.loading().V, opt_.t_ramp < 0 ? mat.etaT() / mat.E1() : opt_.t_ramp, opt_.t_hold};
   if (opt_.newton_tol <= 0) opt_.newton_tol = 1e-3 * opt_.tol;
   if (opt_.dt_max <= 0) opt_.dt_max = block.design().L * 1e-4 / block.loading().V;
   K_ = block.bulk().stiffness();

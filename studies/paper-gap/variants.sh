@@ -16,6 +16,7 @@ VARIANTS=(
   'relax-plate-free|relax-plate = "free"'
   'relax-no-shear|relax-friction = "none"'
   'relax-free-no-shear|relax-plate = "free"\nrelax-friction = "none"'
+  'relax-dynamic|relax-time = 1e5'
   'V/4|V = 7.075e-06'
   'V/2|V = 1.415e-05'
   '2V|V = 5.66e-05'
@@ -28,7 +29,7 @@ VARIANTS=(
 )
 # the variants that move the result, again on the finer mesh and on the shorter block
 SUBSET=(default relax-free-no-shear bilateral 'V/4,ve/4')
-if [ "$QUICK" = 1 ]; then VARIANTS=("${VARIANTS[0]}" "${VARIANTS[1]}" "${VARIANTS[10]}"); SUBSET=(default); fi
+if [ "$QUICK" = 1 ]; then VARIANTS=("${VARIANTS[0]}" "${VARIANTS[1]}" "${VARIANTS[11]}"); SUBSET=(default); fi
 base() {  # [DX] [L]
   cat <<TOML
 [sweep]

@@ -221,3 +221,29 @@ TEST(NormalContact, ABilateralContactNeverOpensAndAUnilateralOneDoes) {
   EXPECT_EQ(maxLift(NormalContactKind::Bilateral, false), 0.0);
   EXPECT_EQ(maxLift(NormalContactKind::Bilateral, true), 0.0);
 }
+
+// Held still after the static relaxation, the block creeps under the regularised
+// law (a static node carries mu_S f_z v / v_e) towards the shear-free state:
+// the preload on the plate decays, and the state approaches the relaxation
+// without friction. The plate does not move while it rests.
+TEST(RelaxationVariants, ADynamicRelaxationTendsToTheShearFreeState) {
+  const BlockModel b = makeBlock(0.0, true);
+  const RelaxationResult start = relax(b);
+  const RelaxationResult shear_free = relaxWith(b, RelaxedPlate::Held, RelaxedFriction::None);
+  ImplicitOptions io;
+  io.t_hold = 1e5;
+  ImplicitIntegrator in(b, start, io);
+  const double F0 = start.plate_force / b.normalForce();
+  ASSERT_GT(F0, 0.05);
+  double U_max = 0;
+  while (in.t() < io.t_hold) {
+    in.step();
+    if (in.t() < io.t_hold) U_max = std::max(U_max, std::abs(in.observe().U));
+  }
+  EXPECT_EQ(U_max, 0.0);
+  const double F = in.observe().FT_FN;
+  EXPECT_LT(std::abs(F), 0.03 * F0) << "the preload decays (measured: 1.1% of it at t = 1e5)";
+  const double gap = (in.u() - shear_free.u).norm() / shear_free.u.norm();
+  const double gap0 = (start.u - shear_free.u).norm() / shear_free.u.norm();
+  EXPECT_LT(gap, 0.05 * gap0) << "start " << gap0 << ", after the hold " << gap;
+}

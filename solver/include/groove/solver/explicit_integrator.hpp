@@ -38,6 +38,7 @@ struct ExplicitOptions {
   double safety = 0.9;
   double dt = 0;          ///< 0: the stable step
   double t_ramp = -1;     ///< plate acceleration time; < 0: eta_t / E1
+  double t_hold = 0;      ///< the plate rests this long before it starts (a dynamic relaxation)
   bool energies = true;   ///< integrate the energy flows (one more element pass a step)
 };
 

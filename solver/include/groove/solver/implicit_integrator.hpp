@@ -45,6 +45,7 @@ struct ImplicitOptions {
   double dt_min = 1e-10;  ///< below this the run fails with a diagnosis
   double dt_max = 0;      ///< 0: L 1e-4 / V
   double t_ramp = -1;     ///< plate acceleration time; < 0: eta_t / E1
+  double t_hold = 0;      ///< the plate rests this long before it starts (a dynamic relaxation)
   /// > 0: every step exactly this long, the error estimate ignored (a Newton failure
   /// fails the run): for measuring the time order, not for runs. 0: adaptive.
   double fixed_dt = 0;
