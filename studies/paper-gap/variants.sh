@@ -80,7 +80,9 @@ mkdir -p "$OUT/paper_gap_alpha"
 for v in "${VARIANTS[@]}"; do
   label="${v%%|*}"
   mapfile -t files < <("$PY" "$GAP/analyse.py" runs-of "$OUT/paper_gap" "$label")
-  "$GROOVE" -q calibrate "${files[@]}" --out "$OUT/paper_gap_alpha/${label//\//_}.json"
+  # (calibrate refuses runs that are not periodic: such a variant gets no alpha)
+  "$GROOVE" -q calibrate "${files[@]}" --out "$OUT/paper_gap_alpha/${label//\//_}.json" ||
+    echo "paper-gap: no alpha for $label" >&2
 done
 "$PY" "$GAP/analyse.py" table "$OUT/paper_gap.json" "$OUT/paper_gap_u3" "$OUT/paper_gap" "$OUT/paper_gap_fine" "$OUT/paper_gap_L2" \
   --alpha "$OUT/paper_gap_alpha"
