@@ -23,6 +23,7 @@ import json
 import os
 import sys
 
+import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "paper"))
@@ -82,7 +83,20 @@ def face_stress(run):
     static = closed & (v <= run.num("ve"))
     slipping = closed & (v > run.num("ve"))
     opened = ~closed
-    return dict(U3=s["U"], sigma_static=float(r[static].mean()) if static.any() else None,
+    # tributary areas (a third of each contact triangle), mirrored like the fields
+    with h5py.File(run.path, "r") as f:
+        cells = f["mesh/cells"][()]
+    on_face = np.zeros(len(nodes), bool)
+    on_face[face] = True
+    area = np.zeros(len(nodes))
+    for tet in cells:
+        for drop in range(4):
+            tri = np.delete(tet, drop)
+            if on_face[tri].all():
+                a, b, c = nodes[tri]
+                area[tri] += 0.5 * np.linalg.norm(np.cross(b - a, c - a)) / 3
+    area = np.concatenate([area[face], area[face][mirror]])
+    return dict(open_area_share=float(area[opened].sum() / area.sum()),U3=s["U"], sigma_static=float(r[static].mean()) if static.any() else None,
                 sigma_slip=float(r[slipping].mean()) if slipping.any() else None,
                 static_fraction=float(static.sum() / max(closed.sum(), 1)),
                 open_nodes=int(opened.sum()), contact_nodes=int(len(p)),
@@ -157,13 +171,13 @@ def table(out_json, u3_dir, *sweep_dirs):
         result["alpha"] = alpha_table(alpha_dir)
     if stress:
         print("\n| variant | U_3 | sigma_f/p static | sigma_f/p slipping | static share of the pressed contact | "
-              "nodes without pressure (of the face's) | up to y |")
-        print("|---|---|---|---|---|---|---|")
+              "nodes without pressure (of the face's) | their area share | up to y |")
+        print("|---|---|---|---|---|---|---|---|")
         for label, s in stress.items():
-            print("| %s | %.4g | %s | %s | %.2f | %d of %d | %s |" % (
+            print("| %s | %.4g | %s | %s | %.2f | %d of %d | %.3f | %s |" % (
                 label, s["U3"], "%.3f" % s["sigma_static"] if s["sigma_static"] is not None else "-",
                 "%.3f" % s["sigma_slip"] if s["sigma_slip"] is not None else "-", s["static_fraction"],
-                s["open_nodes"], s["contact_nodes"], "%.3f" % s["open_y_max"] if s["open_y_max"] is not None else "-"))
+                s["open_nodes"], s["contact_nodes"], s["open_area_share"], "%.3f" % s["open_y_max"] if s["open_y_max"] is not None else "-"))
     with open(out_json, "w") as fh:
         json.dump(result, fh, indent=1)
 
