@@ -67,18 +67,9 @@ def face_stress(run):
     """sigma_f / p over the static and the slipping contact nodes at the run's one snapshot."""
     s = run.snapshots[-1]
     nodes = run.nodes
-    face = np.nonzero(np.abs(nodes[:, 2]) < 1e-12)[0]
-    W = run.num("W")
-    half = not int(run.p.get("full", 0))
-    x = nodes[face, 0]
-    mirror = np.nonzero(x < 0.5 * W - 1e-9)[0] if half else np.array([], dtype=int)
-
-    def field(name):
-        v = s[name][face, 0] if s[name].ndim == 2 else s[name][face]
-        return np.concatenate([v, v[mirror]])
-
-    v, r, p = field("slip_velocity"), field("sigma_f_over_p"), field("p")
-    y = np.concatenate([nodes[face, 1], nodes[face, 1][mirror]])
+    contact = pl.ContactFace(run)
+    v, r, p = (contact.field(s, n) for n in ("slip_velocity", "sigma_f_over_p", "p"))
+    y = contact.y
     closed = p > 0
     static = closed & (v <= run.num("ve"))
     slipping = closed & (v > run.num("ve"))
@@ -87,7 +78,7 @@ def face_stress(run):
     with h5py.File(run.path, "r") as f:
         cells = f["mesh/cells"][()]
     on_face = np.zeros(len(nodes), bool)
-    on_face[face] = True
+    on_face[contact.index] = True
     area = np.zeros(len(nodes))
     for tet in cells:
         for drop in range(4):
@@ -95,8 +86,9 @@ def face_stress(run):
             if on_face[tri].all():
                 a, b, c = nodes[tri]
                 area[tri] += 0.5 * np.linalg.norm(np.cross(b - a, c - a)) / 3
-    area = np.concatenate([area[face], area[face][mirror]])
-    return dict(open_area_share=float(area[opened].sum() / area.sum()),U3=s["U"], sigma_static=float(r[static].mean()) if static.any() else None,
+    area = contact.field({"area": area}, "area")
+    return dict(U3=s["U"], open_area_share=float(area[opened].sum() / area.sum()),
+                sigma_static=float(r[static].mean()) if static.any() else None,
                 sigma_slip=float(r[slipping].mean()) if slipping.any() else None,
                 static_fraction=float(static.sum() / max(closed.sum(), 1)),
                 open_nodes=int(opened.sum()), contact_nodes=int(len(p)),

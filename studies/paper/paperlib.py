@@ -80,6 +80,27 @@ def runs(sweep_dir):
     return [Run(r["path"]) for r in index(sweep_dir) if r["status"] in ("done", "cached")]
 
 
+class ContactFace:
+    """A run's contact nodes (z = 0), mirrored about x = W/2 for a half model, so that
+    maps and means cover the whole face: x, y per node and field(snapshot, name)."""
+
+    def __init__(self, run):
+        nodes = run.nodes
+        self.index = np.nonzero(np.abs(nodes[:, 2]) < 1e-12)[0]
+        W = run.num("W")
+        x, y = nodes[self.index, 0], nodes[self.index, 1]
+        half = not int(run.p.get("full", 0))
+        self.mirror = np.nonzero(x < 0.5 * W - 1e-9)[0] if half else np.array([], dtype=int)
+        self.x = np.concatenate([x, W - x[self.mirror]])
+        self.y = np.concatenate([y, y[self.mirror]])
+
+    def field(self, snapshot, name):
+        """A snapshot's field on the face (the first component of a vector field)."""
+        v = snapshot[name]
+        v = v[self.index, 0] if v.ndim == 2 else v[self.index]
+        return np.concatenate([v, v[self.mirror]])
+
+
 def kappa(phi, d, alpha, H=1.0):
     return phi * d / (alpha * H) if d <= alpha * H else phi
 

@@ -70,14 +70,10 @@ fig.tight_layout()
 fig.savefig(os.path.join(out, "fig5_precursor_area.png"), dpi=130)
 
 # The face maps: contact nodes at z = 0, mirrored about x = W/2 (half model).
-nodes = snap.nodes
-face = np.nonzero(np.abs(nodes[:, 2]) < 1e-12)[0]
+contact = pl.ContactFace(snap)
+nodes, face = snap.nodes, contact.index
 W = snap.num("W")
-half = not int(snap.p.get("full", 0))
-x, y = nodes[face, 0], nodes[face, 1]
-mirror = np.nonzero(x < 0.5 * W - 1e-9)[0] if half else np.array([], dtype=int)
-x = np.concatenate([x, W - x[mirror]])
-y = np.concatenate([y, y[mirror]])
+x, y = contact.x, contact.y
 tri = mtri.Triangulation(y, x)
 # Triangles across a groove have no material: drop those wider than 1.6 dx in x
 # (the face has x cells of dx; a graded mesh grows its y cells away from the plate).
@@ -85,11 +81,7 @@ dx = snap.num("dx")
 t = tri.triangles
 edge = np.max([np.abs(x[t[:, i]] - x[t[:, j]]) for i, j in ((0, 1), (1, 2), (2, 0))], axis=0)
 tri.set_mask(edge > 1.6 * dx)
-
-
-def field(s, name):
-    v = s[name][face, 0] if s[name].ndim == 2 else s[name][face]
-    return np.concatenate([v, v[mirror]])
+field = contact.field
 
 
 V, ve = snap.num("V"), snap.num("ve")
