@@ -177,8 +177,12 @@ void SimulateCommand::declare(ParamRegistry& r) {
         "implicit: factorizations kept in memory (fewer where --memory-limit needs it)");
   r.add("integrator", "face-solver", &implicit_.face_solver,
         "implicit: the contact-face method: dense (chord Newton on a dense LU), krylov (Newton "
-        "with GMRES, the dense LU its preconditioner), or auto (the fastest measured for the face size: "
+        "with GMRES, the dense LU its preconditioner), hodlr (S and the LU in hierarchical low-rank "
+        "form: near-linear in the face size), or auto (the fastest measured for the face size: "
         "dense so far)");
+  r.add("integrator", "face-tol", &implicit_.face_tol,
+        "implicit, hodlr: the compression tolerance of S per block, relative to its largest diagonal "
+        "entry, in (0, 0.01)", "-");
   r.add("integrator", "memory-limit", &implicit_.memory_limit_mb,
         "implicit: memory the run may use; its factor cache is cut to fit, and a run that cannot "
         "fit is refused before its first step (0: 85% of what the machine has free)", "MB");

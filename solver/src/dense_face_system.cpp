@@ -2,6 +2,8 @@
 // cut to the face unknowns for each contact state, and the Newton matrix is
 // assembled and factorized by a single-precision dense LU (DenseLU). Cost per
 // refresh n_x^3, storage n_x^2 per step size: the method of small faces.
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "dense_lapack.hpp"
@@ -28,6 +30,9 @@ class DenseFaceSystem : public FaceSystem {
   void applyS(const Eigen::VectorXd& x, Eigen::VectorXd& Sx) const override { symv(S_, x, Sx); }
   void applyGz(const Eigen::VectorXd& x, Eigen::VectorXd& Gzx) const override { gemv(Gz_, x, Gzx); }
   Eigen::VectorXd solve(const Eigen::VectorXd& r) const override { return lu_.solve(r); }
+  double bytes() const override {
+    return 8.0 * double(S_.size() + Gz_.size()) + 4.0 * double(S_.size() + S_.rows());  // the float LU and its pivots
+  }
 
  protected:
   // Assembled straight into the LU's single-precision storage, in one pass over S.
@@ -62,16 +67,25 @@ class DenseFaceSystem : public FaceSystem {
 
 }  // namespace
 
-std::unique_ptr<FaceSystem> makeFaceSystem(const std::string& method, const SchurFactor& factor) {
+std::unique_ptr<FaceSystem> makeFaceSystem(const std::string& method, const SchurFactor& factor,
+                                           const FaceDofs& dofs, double rtol) {
   // krylov: the same storage; its Newton steps differ (face_newton.hpp).
   if (method == "dense" || method == "krylov") return std::make_unique<DenseFaceSystem>(factor);
+  if (method == "hodlr") return makeHodlrFaceSystem(factor, dofs, rtol);
   throw std::invalid_argument("face-solver: unknown method '" + method + "'");
 }
 
-double faceSystemBytes(const std::string& method, const FaceDofs& dofs) {
-  if (method != "dense" && method != "krylov") throw std::invalid_argument("face-solver: unknown method '" + method + "'");
-  const double nx = dofs.unknowns(), nn = dofs.nodes();
-  return 8.0 * nx * nx + 8.0 * nn * nx + 4.0 * nx * nx + 4.0 * nx;  // S, G_z, the float LU, pivots
+bool faceSystemNeedsDenseSchur(const std::string& method) { return method != "hodlr"; }
+
+double faceSystemBytes(const std::string& method, const FaceDofs& dofs, int rank) {
+  const double nx = dofs.unknowns(), nn = dofs.nodes(), nf = double(dofs.face.size());
+  if (method == "dense" || method == "krylov")
+    return 8.0 * nx * nx + 8.0 * nn * nx + 4.0 * nx * nx + 4.0 * nx;  // S, G_z, the float LU, pivots
+  if (method != "hodlr") throw std::invalid_argument("face-solver: unknown method '" + method + "'");
+  // Leaves of 32 nodes (3 dofs each) dense in S~ and in the LU; per level, U and V
+  // over the whole face in S~, and P, Q, X, Y, Z0, Z1 over the unknowns in the LU.
+  const double leaf = 96.0, levels = std::max(1.0, std::ceil(std::log2(std::max(nn / 32.0, 1.0))));
+  return 8.0 * (nf * leaf + nx * leaf + levels * rank * (2.0 * nf + 6.0 * nx));
 }
 
 }  // namespace groove::detail

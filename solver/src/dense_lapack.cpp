@@ -23,6 +23,16 @@ void dgemv_(const char* trans, const int* m, const int* n, const double* alpha, 
 void dsymv_(const char* uplo, const int* n, const double* alpha, const double* a, const int* lda,
             const double* x, const int* incx, const double* beta, double* y, const int* incy,
             std::size_t uplo_len);
+void dgemm_(const char* transa, const char* transb, const int* m, const int* n, const int* k,
+            const double* alpha, const double* a, const int* lda, const double* b, const int* ldb,
+            const double* beta, double* c, const int* ldc, std::size_t, std::size_t);
+void dgeqrf_(const int* m, const int* n, double* a, const int* lda, double* tau, double* work,
+             const int* lwork, int* info);
+void dorgqr_(const int* m, const int* n, const int* k, double* a, const int* lda, const double* tau,
+             double* work, const int* lwork, int* info);
+void dgetrf_(const int* m, const int* n, double* a, const int* lda, int* ipiv, int* info);
+void dgetrs_(const char* trans, const int* n, const int* nrhs, const double* a, const int* lda,
+             const int* ipiv, double* b, const int* ldb, int* info, std::size_t trans_len);
 void dsyrk_(const char* uplo, const char* trans, const int* n, const int* k, const double* alpha,
             const double* a, const int* lda, const double* beta, double* c, const int* ldc,
             std::size_t uplo_len, std::size_t trans_len);
@@ -125,6 +135,73 @@ Eigen::VectorXd DenseLU::solve(const Eigen::VectorXd& b) const {
   FlushDenormals ftz;
   if (n > 0) sgetrs_("N", &n, &one, lu_.data(), &n, piv_.data(), x.data(), &n, &info, 1);
   return x.cast<double>();
+}
+
+}  // namespace groove::detail
+
+namespace groove::detail {
+
+void gemm(bool ta, bool tb, double alpha, const Eigen::Ref<const Eigen::MatrixXd>& A,
+          const Eigen::Ref<const Eigen::MatrixXd>& B, double beta, Eigen::Ref<Eigen::MatrixXd> C) {
+  const int m = int(C.rows()), n = int(C.cols()), k = int(ta ? A.rows() : A.cols());
+  if (m == 0 || n == 0) return;
+  if (k == 0) {
+    if (beta == 0) C.setZero(); else C *= beta;
+    return;
+  }
+  singleThreadedBlas();
+  const int lda = int(A.outerStride()), ldb = int(B.outerStride()), ldc = int(C.outerStride());
+  if (n == 1 && !tb) {  // a matrix-vector product: dgemv, no level-3 work buffer (and its lock)
+    const int one = 1, ar = int(A.rows()), ac = int(A.cols());
+    dgemv_(ta ? "T" : "N", &ar, &ac, &alpha, A.data(), &lda, B.data(), &one, &beta, C.data(), &one, 1);
+    return;
+  }
+  dgemm_(ta ? "T" : "N", tb ? "T" : "N", &m, &n, &k, &alpha, A.data(), &lda, B.data(), &ldb, &beta, C.data(),
+         &ldc, 1, 1);
+}
+
+void thinQR(const Eigen::MatrixXd& Y, Eigen::MatrixXd& Q, Eigen::MatrixXd* R) {
+  const int m = int(Y.rows()), n = int(Y.cols());
+  Q = Y;
+  if (R) R->setZero(n, n);
+  if (m == 0 || n == 0) return;
+  singleThreadedBlas();
+  std::vector<double> tau(n);
+  int info = 0, lwork = -1;
+  double query = 0;
+  dgeqrf_(&m, &n, Q.data(), &m, tau.data(), &query, &lwork, &info);
+  lwork = std::max(int(query), n);
+  std::vector<double> work(lwork);
+  dgeqrf_(&m, &n, Q.data(), &m, tau.data(), work.data(), &lwork, &info);
+  if (R) *R = Q.topRows(n).triangularView<Eigen::Upper>();
+  lwork = -1;
+  dorgqr_(&m, &n, &n, Q.data(), &m, tau.data(), &query, &lwork, &info);
+  lwork = std::max(int(query), n);
+  work.resize(lwork);
+  dorgqr_(&m, &n, &n, Q.data(), &m, tau.data(), work.data(), &lwork, &info);
+}
+
+void DenseLUd::compute(Eigen::MatrixXd A) {
+  lu_ = std::move(A);
+  const int n = int(lu_.rows());
+  piv_.resize(n);
+  singular_ = false;
+  if (n == 0) return;
+  singleThreadedBlas();
+  int info = 0;
+  dgetrf_(&n, &n, lu_.data(), &n, piv_.data(), &info);
+  singular_ = info != 0;
+}
+
+void DenseLUd::solveInPlace(Eigen::Ref<Eigen::MatrixXd> B) const {
+  const int n = int(lu_.rows()), nrhs = int(B.cols()), ldb = int(B.outerStride());
+  if (n == 0 || nrhs == 0) return;
+  if (singular_) {
+    B.setConstant(std::numeric_limits<double>::quiet_NaN());
+    return;
+  }
+  int info = 0;
+  dgetrs_("N", &n, &nrhs, lu_.data(), &n, piv_.data(), B.data(), &ldb, &info, 1);
 }
 
 }  // namespace groove::detail

@@ -27,6 +27,29 @@ void symv(const Eigen::MatrixXd& A, const Eigen::VectorXd& x, Eigen::VectorXd& y
 // Eigen's rank update (SSE2) was a fifth of a large mesh's start-up.
 Eigen::MatrixXd gram(const Eigen::MatrixXd& L);
 
+// C = alpha op(A) op(B) + beta C (dgemm), op = transpose where `ta` / `tb`.
+void gemm(bool ta, bool tb, double alpha, const Eigen::Ref<const Eigen::MatrixXd>& A,
+          const Eigen::Ref<const Eigen::MatrixXd>& B, double beta, Eigen::Ref<Eigen::MatrixXd> C);
+
+// Y = Q R for a tall Y (rows >= cols): Q with orthonormal columns, R upper
+// triangular (dgeqrf, dorgqr).
+void thinQR(const Eigen::MatrixXd& Y, Eigen::MatrixXd& Q, Eigen::MatrixXd* R = nullptr);
+
+// LU with partial pivoting in double precision (dgetrf / dgetrs) for many right-hand
+// sides at once; an exactly singular matrix gives NaN solves.
+class DenseLUd {
+ public:
+  void compute(Eigen::MatrixXd A);
+  /// B := A^-1 B
+  void solveInPlace(Eigen::Ref<Eigen::MatrixXd> B) const;
+  Eigen::Index size() const { return lu_.size(); }
+
+ private:
+  Eigen::MatrixXd lu_;
+  std::vector<int> piv_;
+  bool singular_ = false;
+};
+
 // Flush-to-zero and denormals-are-zero while a float kernel runs: the face
 // Jacobian's far entries (the Schur complement's decay) and the far fill of the
 // sparse factor fall below float's normal range, and denormal arithmetic is slower

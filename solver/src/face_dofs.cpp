@@ -30,6 +30,8 @@ FaceDofs::FaceDofs(const BlockModel& block) : block_(block) {
   }
   for (int d = 0; d < ndof; ++d)
     if (mask[d] == DofConstraint::Free && !on_face[d]) bulk.push_back(d);
+  node_xy.resize(nn, 2);
+  for (int i = 0; i < nn; ++i) node_xy.row(i) = block.mesh().nodes.row(c.nodes[i]).head<2>();
 }
 
 void FaceDofs::classify(const std::vector<Gap>& state) {

@@ -4,6 +4,7 @@
 // fixed for the run and trails the bulk in every factorization; which of its dofs
 // are unknowns depends on the unilateral contact: a closed node's u_z is known
 // (z = 0) and carries the normal force, an open node's u_z is free.
+#include <Eigen/Core>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,7 @@ class FaceDofs {
   std::vector<int> face_node;   ///< face index -> contact node
   std::vector<int> tslot_face;  ///< (contact node, k) -> face index of its tangential dof, or -1
   std::vector<int> zface;       ///< contact node -> face index of its u_z
+  Eigen::MatrixX2d node_xy;     ///< contact node -> its (x, y)
   // For the contact state of the last classify().
   std::vector<int> known;   ///< plate y, symmetry x, u_z of the closed nodes
   std::vector<int> xface;   ///< face unknown a -> face index

@@ -44,14 +44,14 @@ double FaceNewton::residual(const FaceSystem& sys, double d, const Eigen::Vector
 // Whether the chord iteration should refresh its factorization: when the
 // iterations it still needs at the last contraction (residual ratio^2 `ratio2`,
 // the correction `togo` times the tolerance) would cost more than a refresh,
-// counted in flops (2/3 n^3 for the dense LU against ~20 n^2 for an iteration with
-// its residuals), or when it contracts by less than 0.9.
-bool FaceNewton::slowChord(double ratio2, double togo, int n) const {
+// counted in iterations (FaceSystem::refreshCost), or when it contracts by less
+// than 0.9.
+bool FaceNewton::slowChord(double ratio2, double togo, double refresh_cost) const {
   if (opt_.refresh_ratio > 0) return ratio2 > opt_.refresh_ratio * opt_.refresh_ratio;
   const double rho = std::sqrt(ratio2);
   if (!(rho < 0.9)) return true;
   if (togo <= 1.0) return false;
-  return std::log(togo) / -std::log(rho) > std::max(2.0, n / 30.0);
+  return std::log(togo) / -std::log(rho) > std::max(2.0, refresh_cost);
 }
 
 // The Newton step J dx = -res with the exact Jacobian at the iterate, J = S - w G_z
@@ -123,7 +123,7 @@ bool FaceNewton::solve(FaceSystem& sys, double d, const Eigen::VectorXd& g, cons
     }
     const double scale = opt_.V + x.cwiseAbs().maxCoeff(), dxmax = dx.cwiseAbs().maxCoeff();
     converged = (step == 1.0 && dxmax <= opt_.tol * scale) || merit_trial == 0.0;
-    if (!converged && !opt_.krylov && slowChord(merit_trial / merit, dxmax / (opt_.tol * scale), nx))
+    if (!converged && !opt_.krylov && slowChord(merit_trial / merit, dxmax / (opt_.tol * scale), sys.refreshCost(nx)))
       sys.dropLinearization();
     x.swap(x_trial);
     res.swap(res_trial);

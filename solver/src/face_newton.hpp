@@ -51,7 +51,7 @@ class FaceNewton {
   void normalForces(const FaceSystem& sys, double d, const Eigen::VectorXd& x);
   double residual(const FaceSystem& sys, double d, const Eigen::VectorXd& x, Eigen::VectorXd& res,
                   FrictionLinearization& lin);
-  bool slowChord(double ratio2, double togo, int n) const;
+  bool slowChord(double ratio2, double togo, double refresh_cost) const;
   bool krylovStep(const FaceSystem& sys, double d, const FrictionLinearization& lin,
                   const Eigen::VectorXd& res, Eigen::VectorXd& dx);
 

@@ -36,6 +36,12 @@ class FaceSystem {
   virtual void applyGz(const Eigen::VectorXd& x, Eigen::VectorXd& Gzx) const = 0;
   /// (S - w G_z - d J)^-1 r at the last linearization (NaN where it is singular).
   virtual Eigen::VectorXd solve(const Eigen::VectorXd& r) const = 0;
+  /// What a refresh of the factorization costs in Newton iterations, for `n`
+  /// unknowns: the dense LU's 2/3 n^3 flops against ~20 n^2 for an iteration with
+  /// its residuals.
+  virtual double refreshCost(int n) const { return n / 30.0; }
+  /// Bytes it holds now.
+  virtual double bytes() const = 0;
 
   /// Factorizes the Newton matrix at `lin`; solve() uses it until the next call.
   void linearize(const FaceDofs& dofs, const FrictionLinearization& lin, double d) {
@@ -53,9 +59,17 @@ class FaceSystem {
   bool linearized_ = false;
 };
 
-/// The face methods: `dense` (S read off the factor, an LU of the Newton matrix).
-std::unique_ptr<FaceSystem> makeFaceSystem(const std::string& method, const SchurFactor& factor);
-/// Bytes one face system of `method` holds for the contact state of `dofs`.
-double faceSystemBytes(const std::string& method, const FaceDofs& dofs);
+/// The face methods: `dense` and `krylov` (S read off the factor, a dense LU of the
+/// Newton matrix), `hodlr` (S and the LU in hierarchical low-rank form, compressed
+/// to `rtol` relative to S's largest diagonal entry).
+std::unique_ptr<FaceSystem> makeFaceSystem(const std::string& method, const SchurFactor& factor,
+                                           const FaceDofs& dofs, double rtol);
+std::unique_ptr<FaceSystem> makeHodlrFaceSystem(const SchurFactor& factor, const FaceDofs& dofs, double rtol);
+/// Bytes one face system of `method` will hold for the contact state of `dofs`
+/// (hodlr: at the ranks `rank`, which are known only once compressed).
+double faceSystemBytes(const std::string& method, const FaceDofs& dofs, int rank = 48);
+/// Whether the method reads the factor's dense S again after it is made (dense,
+/// krylov: at each contact change); hodlr does not, so the factor can release it.
+bool faceSystemNeedsDenseSchur(const std::string& method);
 
 }  // namespace groove::detail

@@ -33,7 +33,8 @@ void FactorCache::analyze(double d) {
 }
 
 double FactorCache::entryBytes() const {
-  return pattern_->bytes(opt_.single_solves) + faceSystemBytes(opt_.face_solver, dofs_);
+  const bool dense_s = faceSystemNeedsDenseSchur(opt_.face_solver);
+  return pattern_->bytes(opt_.single_solves, dense_s) + faceSystemBytes(opt_.face_solver, dofs_);
 }
 
 double FactorCache::transientBytes() const {
@@ -62,7 +63,8 @@ FactorCache::Entry& FactorCache::at(int rung, double d) {
     // Every d gives the same pattern: the analysis serves every factorization.
     if (!ne->schur.compute(permuted(d), int(dofs_.bulk.size()), pattern_.get()))
       throw std::runtime_error("implicit: the iteration matrix is not positive definite");
-    ne->face = makeFaceSystem(opt_.face_solver, ne->schur);
+    ne->face = makeFaceSystem(opt_.face_solver, ne->schur, dofs_, opt_.face_tol);
+    if (!faceSystemNeedsDenseSchur(opt_.face_solver)) ne->schur.releaseSchur();
     ++stats_.factorizations;
     stats_.t_factor += now() - t0;
     e = ne.get();

@@ -26,8 +26,10 @@ void ImplicitOptions::validate() const {
   require("refresh-ratio", refresh_ratio, halfOpen(0.0, 1.0));
   require("newton-tol", newton_tol, halfOpen(0.0, 1.0));
   require("memory-limit", memory_limit_mb, nonNegative());
-  require("face-solver", face_solver == "auto" || face_solver == "dense" || face_solver == "krylov",
-          "must be auto, dense or krylov");
+  require("face-solver",
+          face_solver == "auto" || face_solver == "dense" || face_solver == "krylov" || face_solver == "hodlr",
+          "must be auto, dense, krylov or hodlr");
+  require("face-tol", face_tol, openInterval(0.0, 1e-2));
 }
 
 

@@ -98,13 +98,13 @@ void SchurFactor::analyzeOnly(const Eigen::SparseMatrix<double>& A, int nb) {
   if (!m.L->is_super) throw std::runtime_error("CHOLMOD: no supernodal symbolic factor");
 }
 
-double SchurFactor::bytes(bool single) const {
+double SchurFactor::bytes(bool single, bool schur) const {
   const Impl& m = *impl_;
   if (!m.L || !m.L->is_super) return 0;
   const double values = double(m.L->xsize);
   const double ints = double(m.L->ssize) + 3.0 * double(m.L->nsuper + 1) + 3.0 * double(m.L->n);
   const double nt = double(n_ - nb_);
-  return values * (single ? 12.0 : 8.0) + 4.0 * ints + 8.0 * nt * nt;
+  return values * (single ? 12.0 : 8.0) + 4.0 * ints + (schur ? 8.0 * nt * nt : 0.0);
 }
 
 bool SchurFactor::compute(const Eigen::SparseMatrix<double>& A, int nb, const SchurFactor* like) {

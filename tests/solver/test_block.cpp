@@ -5,6 +5,7 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 #include <filesystem>
+#include <omp.h>
 
 #include "groove/core/parameter.hpp"
 #include "groove/geometry/generator.hpp"
@@ -296,4 +297,38 @@ TEST(ImplicitIntegrator, TheKrylovFaceMethodAgreesWithTheDenseOne) {
   EXPECT_NEAR(peak[1], peak[0], 1e-3 * peak[0]);
   EXPECT_NEAR(U[1], U[0], 1e-3 * U[0]);
   EXPECT_LT(lu[1], lu[0]);
+}
+
+// The hierarchical face method (S and the chord LU in HODLR form) against the dense
+// one on a coarse cycle whose face (9 x 9 nodes) the method splits over three levels:
+// the first bulk slip's peak and U within 0.1%, and bitwise the same on 1 and 2
+// threads (each cluster's work is the same whichever thread does it).
+TEST(ImplicitIntegrator, TheHodlrFaceMethodAgreesWithTheDenseOne) {
+  const BlockModel block = makeBlock(1.0, 0.0, 0.0, 1, 0.125);
+  const RelaxationResult relaxed = relax(block);
+  StickSlipOptions analysis;
+  analysis.v_rapid = 5 * block.loading().V;
+  SimulationOptions run;
+  run.cycles = 1;
+  run.u_max = 0.02;
+  double peak[3], U[3];
+  const int saved = omp_get_max_threads();
+  for (int k = 0; k < 3; ++k) {
+    ImplicitOptions io;
+    io.face_solver = k == 0 ? "dense" : "hodlr";
+    omp_set_num_threads(k == 2 ? 2 : 1);
+    ImplicitIntegrator im(block, relaxed, io);
+    StickSlipAnalysis a(analysis);
+    const SimulationResult res = runStickSlip(block, im, run, a, nullptr);
+    ASSERT_EQ(a.cycles(), 1) << io.face_solver << ": " << res.stop_reason;
+    peak[k] = a.events()[0].mu_peak;
+    U[k] = a.events()[0].U;
+    EXPECT_EQ(im.faceSolver(), io.face_solver);
+    EXPECT_LT(im.energies().relativeResidual(), 0.01);
+  }
+  omp_set_num_threads(saved);
+  EXPECT_NEAR(peak[1], peak[0], 1e-3 * peak[0]);
+  EXPECT_NEAR(U[1], U[0], 1e-3 * U[0]);
+  EXPECT_EQ(peak[2], peak[1]);
+  EXPECT_EQ(U[2], U[1]);
 }

@@ -65,6 +65,9 @@ struct ImplicitOptions {
   /// third as often but its matrix-vector products, memory-bound, cost more: face
   /// Newton 140 s against 109 s over z-graded H/24's first 300 steps).
   std::string face_solver = "auto";
+  /// hodlr: the compression's 2-norm tolerance per block, relative to the largest
+  /// diagonal entry of S (|S - S~|_2 <= (levels - 1) face_tol max S_ii).
+  double face_tol = 1e-9;
   double memory_limit_mb = 0;  ///< what the run may hold; 0: 85% of what the machine has free
   void validate() const;
 };

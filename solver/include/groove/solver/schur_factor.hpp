@@ -34,9 +34,12 @@ class SchurFactor {
   void analyzeOnly(const Eigen::SparseMatrix<double>& A, int nb);
   /// Bytes a numeric factorization of this pattern holds: the supernodal values
   /// (and their single-precision copy), its integer structure, the dense S.
-  double bytes(bool single) const;
+  /// `schur`: with the dense S (false for a factor whose S is released).
+  double bytes(bool single, bool schur = true) const;
 
   const Eigen::MatrixXd& schur() const { return S_; }    ///< nt x nt
+  /// Frees the dense S (for a face method that keeps it in another form).
+  void releaseSchur() { S_ = Eigen::MatrixXd(); }
 
   /// r over [b, t] -> g_t = r_t - A_tb A_bb^-1 r_b; y keeps the forward solve for expand().
   Eigen::VectorXd condense(const Eigen::VectorXd& r, Eigen::VectorXd& y) const;

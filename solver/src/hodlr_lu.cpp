@@ -1,0 +1,156 @@
+#include "hodlr_lu.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+namespace groove::detail {
+
+void HodlrLU::factorize(const CompressedSchur& S, const FaceDofs& dofs, const FrictionLinearization& lin,
+                        double d, double tau) {
+  tree_ = &S.tree();
+  const auto& cl = tree_->clusters();
+  const int nx = dofs.unknowns();
+  // The unknowns in the order of S~'s positions: each cluster a contiguous run.
+  order_.resize(nx);
+  std::iota(order_.begin(), order_.end(), 0);
+  std::sort(order_.begin(), order_.end(),
+            [&](int a, int b) { return S.position(dofs.xface[a]) < S.position(dofs.xface[b]); });
+  spos_.resize(nx);
+  zpos_.assign(nx, -1);
+  for (int i = 0; i < nx; ++i) {
+    const int a = order_[i];
+    spos_[i] = S.position(dofs.xface[a]);
+    if (const int node = dofs.gz_row[a]; node >= 0 && !dofs.open(node)) zpos_[i] = S.position(dofs.zface[node]);
+  }
+  nodes_.assign(cl.size(), Node{});
+  for (std::size_t c = 0; c < cl.size(); ++c) {
+    nodes_[c].begin = int(std::lower_bound(spos_.begin(), spos_.end(), S.first(int(c))) - spos_.begin());
+    nodes_[c].end = int(std::lower_bound(spos_.begin(), spos_.end(), S.last(int(c))) - spos_.begin());
+  }
+  // Deepest level first, so that children are factorized before their parents; the
+  // clusters of a level are independent (the same digits on any thread count).
+  const auto& levels = tree_->byLevel();
+  for (int l = int(levels.size()) - 1; l >= 0; --l) {
+    const auto& level = levels[l];
+#pragma omp parallel for schedule(dynamic)
+    for (std::size_t j = 0; j < level.size(); ++j) {
+      const int c = level[j];
+      if (tree_->isLeaf(c))
+        leaf(c, S, dofs, lin, d);
+      else
+        coupling(c, S, lin, tau);
+    }
+  }
+  factor_flops_ = 0;
+  for (const Node& n : nodes_) factor_flops_ += n.factor_flops;
+}
+
+void HodlrLU::leaf(int c, const CompressedSchur& S, const FaceDofs& dofs, const FrictionLinearization& lin,
+                   double d) {
+  Node& n = nodes_[c];
+  const int m = n.end - n.begin, f = S.first(c);
+  const Eigen::MatrixXd& D = S.leafBlock(c);
+  Eigen::MatrixXd N(m, m);
+  for (int i = 0; i < m; ++i) {
+    const int p = n.begin + i, a = order_[p];
+    for (int j = 0; j < m; ++j) {
+      const int q = spos_[n.begin + j] - f;
+      N(i, j) = D(spos_[p] - f, q) - (zpos_[p] >= 0 ? lin.w[a] * D(zpos_[p] - f, q) : 0.0);
+    }
+  }
+  // The friction's 2x2 blocks: a node's tangential unknowns are next to each other.
+  for (int i = 0; i < m; ++i) {
+    const int a = order_[n.begin + i], node = dofs.gz_row[a];
+    if (node < 0) continue;
+    for (int k = 0; k < 2; ++k) {
+      if (dofs.tslot[2 * node + k] != a) continue;
+      for (int l = 0; l < 2; ++l) {
+        const int b = dofs.tslot[2 * node + l];
+        if (b < 0) continue;
+        const int j = i + (l - k);  // b sits next to a, in the same order
+        if (l != k && (j < 0 || j >= m || order_[n.begin + j] != b)) continue;
+        N(i, j) -= d * lin.J[node](k, l);
+      }
+    }
+  }
+  n.lu.compute(std::move(N));
+  n.factor_flops = 2.0 / 3.0 * double(m) * m * m;
+  n.solve_flops = 2.0 * double(m) * m;
+}
+
+void HodlrLU::coupling(int c, const CompressedSchur& S, const FrictionLinearization& lin, double tau) {
+  Node& n = nodes_[c];
+  const auto& cl = tree_->clusters()[c];
+  const int c0 = cl.child[0], c1 = cl.child[1];
+  const Node &n0 = nodes_[c0], &n1 = nodes_[c1];
+  const int r = S.rankAbove(c, tau);
+  const auto U = S.U(c).leftCols(r), V = S.V(c).leftCols(r);
+  const int m0 = n0.end - n0.begin, m1 = n1.end - n1.begin;
+  const int f0 = S.first(c0), f1 = S.first(c1);
+  // Rows of U (over c0) and V (over c1) for the unknowns, with the w term on the left factor.
+  auto rows = [&](const auto& F, const Node& part, int f, Eigen::MatrixXd& plain, Eigen::MatrixXd& with_w) {
+    const int mp = part.end - part.begin;
+    plain.resize(mp, r);
+    with_w.resize(mp, r);
+    for (int i = 0; i < mp; ++i) {
+      const int p = part.begin + i;
+      plain.row(i) = F.row(spos_[p] - f);
+      with_w.row(i) = plain.row(i);
+      if (zpos_[p] >= 0) with_w.row(i) -= lin.w[order_[p]] * F.row(zpos_[p] - f);
+    }
+  };
+  rows(U, n0, f0, n.Y, n.P);
+  rows(V, n1, f1, n.Q, n.X);
+  n.Z0 = n.P;
+  solveIn(c0, n.Z0);
+  n.Z1 = n.X;
+  solveIn(c1, n.Z1);
+  Eigen::MatrixXd K = Eigen::MatrixXd::Identity(2 * r, 2 * r);
+  gemm(true, false, 1.0, n.Q, n.Z1, 1.0, K.topRightCorner(r, r));
+  gemm(true, false, 1.0, n.Y, n.Z0, 1.0, K.bottomLeftCorner(r, r));
+  n.K.compute(std::move(K));
+  const double k2 = 2.0 * r;
+  n.solve_flops = n0.solve_flops + n1.solve_flops + 8.0 * r * double(m0 + m1) + 2.0 * k2 * k2;
+  n.factor_flops = r * (n0.solve_flops + n1.solve_flops) + 4.0 * r * r * double(m0 + m1) + 2.0 / 3.0 * k2 * k2 * k2;
+}
+
+void HodlrLU::solveIn(int c, Eigen::Ref<Eigen::MatrixXd> B) const {
+  const Node& n = nodes_[c];
+  if (B.rows() == 0) return;
+  if (tree_->isLeaf(c)) {
+    n.lu.solveInPlace(B);
+    return;
+  }
+  const auto& cl = tree_->clusters()[c];
+  const int m0 = nodes_[cl.child[0]].end - nodes_[cl.child[0]].begin;
+  const int m1 = int(B.rows()) - m0, r = int(n.P.cols());
+  solveIn(cl.child[0], B.topRows(m0));
+  solveIn(cl.child[1], B.bottomRows(m1));
+  if (r == 0) return;
+  Eigen::MatrixXd t(2 * r, B.cols());
+  gemm(true, false, 1.0, n.Q, B.bottomRows(m1), 0.0, t.topRows(r));
+  gemm(true, false, 1.0, n.Y, B.topRows(m0), 0.0, t.bottomRows(r));
+  n.K.solveInPlace(t);
+  gemm(false, false, -1.0, n.Z0, t.topRows(r), 1.0, B.topRows(m0));
+  gemm(false, false, -1.0, n.Z1, t.bottomRows(r), 1.0, B.bottomRows(m1));
+}
+
+Eigen::VectorXd HodlrLU::solve(const Eigen::VectorXd& r) const {
+  const int nx = int(order_.size());
+  Eigen::MatrixXd b(nx, 1);
+  for (int i = 0; i < nx; ++i) b(i, 0) = r[order_[i]];
+  if (nx > 0) solveIn(0, b);
+  Eigen::VectorXd x(nx);
+  for (int i = 0; i < nx; ++i) x[order_[i]] = b(i, 0);
+  return x;
+}
+
+double HodlrLU::bytes() const {
+  double n = 0;
+  for (const Node& v : nodes_)
+    n += double(v.lu.size() + v.P.size() + v.Q.size() + v.X.size() + v.Y.size() + v.Z0.size() + v.Z1.size() +
+                v.K.size());
+  return 8.0 * n + 12.0 * double(order_.size());
+}
+
+}  // namespace groove::detail
