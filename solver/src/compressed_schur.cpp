@@ -150,10 +150,5 @@ double CompressedSchur::bytes() const {
   return 8.0 * n + 8.0 * double(perm_.size());
 }
 
-double CompressedSchur::applyFlops() const {
-  double f = 0;
-  for (std::size_t c = 0; c < D_.size(); ++c) f += 2.0 * double(D_[c].size()) + 4.0 * double(U_[c].size() + V_[c].size());
-  return f;
-}
 
 }  // namespace groove::detail

@@ -44,7 +44,6 @@ class CompressedSchur {
   double tau() const { return tau_; }
   int maxRank() const;
   double bytes() const;
-  double applyFlops() const;  ///< of one apply()
 
  private:
   ClusterTree tree_;

@@ -31,6 +31,9 @@ void dgeqrf_(const int* m, const int* n, double* a, const int* lda, double* tau,
 void dorgqr_(const int* m, const int* n, const int* k, double* a, const int* lda, const double* tau,
              double* work, const int* lwork, int* info);
 void dgetrf_(const int* m, const int* n, double* a, const int* lda, int* ipiv, int* info);
+void sgemv_(const char* trans, const int* m, const int* n, const float* alpha, const float* a,
+            const int* lda, const float* x, const int* incx, const float* beta, float* y,
+            const int* incy, std::size_t trans_len);
 void dgetrs_(const char* trans, const int* n, const int* nrhs, const double* a, const int* lda,
              const int* ipiv, double* b, const int* ldb, int* info, std::size_t trans_len);
 void dsyrk_(const char* uplo, const char* trans, const int* n, const int* k, const double* alpha,
@@ -141,8 +144,43 @@ Eigen::VectorXd DenseLU::solve(const Eigen::VectorXd& b) const {
 
 namespace groove::detail {
 
-void gemm(bool ta, bool tb, double alpha, const Eigen::Ref<const Eigen::MatrixXd>& A,
-          const Eigen::Ref<const Eigen::MatrixXd>& B, double beta, Eigen::Ref<Eigen::MatrixXd> C) {
+namespace {
+void xgemm(const char* ta, const char* tb, const int* m, const int* n, const int* k, const double* alpha,
+           const double* a, const int* lda, const double* b, const int* ldb, const double* beta, double* c,
+           const int* ldc) {
+  dgemm_(ta, tb, m, n, k, alpha, a, lda, b, ldb, beta, c, ldc, 1, 1);
+}
+void xgemm(const char* ta, const char* tb, const int* m, const int* n, const int* k, const float* alpha,
+           const float* a, const int* lda, const float* b, const int* ldb, const float* beta, float* c,
+           const int* ldc) {
+  sgemm_(ta, tb, m, n, k, alpha, a, lda, b, ldb, beta, c, ldc, 1, 1);
+}
+void xgemv(const char* t, const int* m, const int* n, const double* alpha, const double* a, const int* lda,
+           const double* x, const int* incx, const double* beta, double* y, const int* incy) {
+  dgemv_(t, m, n, alpha, a, lda, x, incx, beta, y, incy, 1);
+}
+void xgemv(const char* t, const int* m, const int* n, const float* alpha, const float* a, const int* lda,
+           const float* x, const int* incx, const float* beta, float* y, const int* incy) {
+  sgemv_(t, m, n, alpha, a, lda, x, incx, beta, y, incy, 1);
+}
+void xgetrf(const int* m, const int* n, double* a, const int* lda, int* ipiv, int* info) {
+  dgetrf_(m, n, a, lda, ipiv, info);
+}
+void xgetrf(const int* m, const int* n, float* a, const int* lda, int* ipiv, int* info) {
+  sgetrf_(m, n, a, lda, ipiv, info);
+}
+void xgetrs(const int* n, const int* nrhs, const double* a, const int* lda, const int* ipiv, double* b,
+            const int* ldb, int* info) {
+  dgetrs_("N", n, nrhs, a, lda, ipiv, b, ldb, info, 1);
+}
+void xgetrs(const int* n, const int* nrhs, const float* a, const int* lda, const int* ipiv, float* b,
+            const int* ldb, int* info) {
+  sgetrs_("N", n, nrhs, a, lda, ipiv, b, ldb, info, 1);
+}
+
+template <class T, class M>
+void gemmT(bool ta, bool tb, T alpha, const Eigen::Ref<const M>& A, const Eigen::Ref<const M>& B, T beta,
+           Eigen::Ref<M> C) {
   const int m = int(C.rows()), n = int(C.cols()), k = int(ta ? A.rows() : A.cols());
   if (m == 0 || n == 0) return;
   if (k == 0) {
@@ -151,13 +189,23 @@ void gemm(bool ta, bool tb, double alpha, const Eigen::Ref<const Eigen::MatrixXd
   }
   singleThreadedBlas();
   const int lda = int(A.outerStride()), ldb = int(B.outerStride()), ldc = int(C.outerStride());
-  if (n == 1 && !tb) {  // a matrix-vector product: dgemv, no level-3 work buffer (and its lock)
+  if (n == 1 && !tb) {  // a matrix-vector product: ?gemv, no level-3 work buffer (and its lock)
     const int one = 1, ar = int(A.rows()), ac = int(A.cols());
-    dgemv_(ta ? "T" : "N", &ar, &ac, &alpha, A.data(), &lda, B.data(), &one, &beta, C.data(), &one, 1);
+    xgemv(ta ? "T" : "N", &ar, &ac, &alpha, A.data(), &lda, B.data(), &one, &beta, C.data(), &one);
     return;
   }
-  dgemm_(ta ? "T" : "N", tb ? "T" : "N", &m, &n, &k, &alpha, A.data(), &lda, B.data(), &ldb, &beta, C.data(),
-         &ldc, 1, 1);
+  xgemm(ta ? "T" : "N", tb ? "T" : "N", &m, &n, &k, &alpha, A.data(), &lda, B.data(), &ldb, &beta, C.data(), &ldc);
+}
+}  // namespace
+
+void gemm(bool ta, bool tb, double alpha, const Eigen::Ref<const Eigen::MatrixXd>& A,
+          const Eigen::Ref<const Eigen::MatrixXd>& B, double beta, Eigen::Ref<Eigen::MatrixXd> C) {
+  gemmT<double, Eigen::MatrixXd>(ta, tb, alpha, A, B, beta, C);
+}
+
+void gemm(bool ta, bool tb, float alpha, const Eigen::Ref<const Eigen::MatrixXf>& A,
+          const Eigen::Ref<const Eigen::MatrixXf>& B, float beta, Eigen::Ref<Eigen::MatrixXf> C) {
+  gemmT<float, Eigen::MatrixXf>(ta, tb, alpha, A, B, beta, C);
 }
 
 void thinQR(const Eigen::MatrixXd& Y, Eigen::MatrixXd& Q, Eigen::MatrixXd* R) {
@@ -181,7 +229,8 @@ void thinQR(const Eigen::MatrixXd& Y, Eigen::MatrixXd& Q, Eigen::MatrixXd* R) {
   dorgqr_(&m, &n, &n, Q.data(), &m, tau.data(), work.data(), &lwork, &info);
 }
 
-void DenseLUd::compute(Eigen::MatrixXd A) {
+template <class T>
+void PivotedLU<T>::compute(Matrix A) {
   lu_ = std::move(A);
   const int n = int(lu_.rows());
   piv_.resize(n);
@@ -189,19 +238,23 @@ void DenseLUd::compute(Eigen::MatrixXd A) {
   if (n == 0) return;
   singleThreadedBlas();
   int info = 0;
-  dgetrf_(&n, &n, lu_.data(), &n, piv_.data(), &info);
+  xgetrf(&n, &n, lu_.data(), &n, piv_.data(), &info);
   singular_ = info != 0;
 }
 
-void DenseLUd::solveInPlace(Eigen::Ref<Eigen::MatrixXd> B) const {
+template <class T>
+void PivotedLU<T>::solveInPlace(Eigen::Ref<Matrix> B) const {
   const int n = int(lu_.rows()), nrhs = int(B.cols()), ldb = int(B.outerStride());
   if (n == 0 || nrhs == 0) return;
   if (singular_) {
-    B.setConstant(std::numeric_limits<double>::quiet_NaN());
+    B.setConstant(std::numeric_limits<T>::quiet_NaN());
     return;
   }
   int info = 0;
-  dgetrs_("N", &n, &nrhs, lu_.data(), &n, piv_.data(), B.data(), &ldb, &info, 1);
+  xgetrs(&n, &nrhs, lu_.data(), &n, piv_.data(), B.data(), &ldb, &info);
 }
+
+template class PivotedLU<float>;
+template class PivotedLU<double>;
 
 }  // namespace groove::detail

@@ -27,25 +27,30 @@ void symv(const Eigen::MatrixXd& A, const Eigen::VectorXd& x, Eigen::VectorXd& y
 // Eigen's rank update (SSE2) was a fifth of a large mesh's start-up.
 Eigen::MatrixXd gram(const Eigen::MatrixXd& L);
 
-// C = alpha op(A) op(B) + beta C (dgemm), op = transpose where `ta` / `tb`.
+// C = alpha op(A) op(B) + beta C (dgemm, sgemm; dgemv, sgemv for one column),
+// op = transpose where `ta` / `tb`.
 void gemm(bool ta, bool tb, double alpha, const Eigen::Ref<const Eigen::MatrixXd>& A,
           const Eigen::Ref<const Eigen::MatrixXd>& B, double beta, Eigen::Ref<Eigen::MatrixXd> C);
+void gemm(bool ta, bool tb, float alpha, const Eigen::Ref<const Eigen::MatrixXf>& A,
+          const Eigen::Ref<const Eigen::MatrixXf>& B, float beta, Eigen::Ref<Eigen::MatrixXf> C);
 
 // Y = Q R for a tall Y (rows >= cols): Q with orthonormal columns, R upper
 // triangular (dgeqrf, dorgqr).
 void thinQR(const Eigen::MatrixXd& Y, Eigen::MatrixXd& Q, Eigen::MatrixXd* R = nullptr);
 
-// LU with partial pivoting in double precision (dgetrf / dgetrs) for many right-hand
-// sides at once; an exactly singular matrix gives NaN solves.
-class DenseLUd {
+// LU with partial pivoting (?getrf / ?getrs, T = float or double) for many
+// right-hand sides at once; an exactly singular matrix gives NaN solves.
+template <class T>
+class PivotedLU {
  public:
-  void compute(Eigen::MatrixXd A);
+  using Matrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
+  void compute(Matrix A);
   /// B := A^-1 B
-  void solveInPlace(Eigen::Ref<Eigen::MatrixXd> B) const;
+  void solveInPlace(Eigen::Ref<Matrix> B) const;
   Eigen::Index size() const { return lu_.size(); }
 
  private:
-  Eigen::MatrixXd lu_;
+  Matrix lu_;
   std::vector<int> piv_;
   bool singular_ = false;
 };

@@ -39,13 +39,10 @@ class HodlrFaceSystem : public FaceSystem {
     for (std::size_t i = 0; i < zclosed_.size(); ++i) Gzx[i] = zclosed_[i] >= 0 ? y[zclosed_[i]] : 0.0;
   }
   Eigen::VectorXd solve(const Eigen::VectorXd& r) const override { return lu_.solve(r); }
-  double refreshCost(int) const override {
-    // A refresh against an iteration (a solve and a product) in flops, where a flop
-    // of the one-vector solve and product, memory-bound, costs four of the
-    // refresh's (face_method_benchmark at z-graded H/12 and H/16: measured time
-    // ratios 30 and 35 against flop ratios 112 and 172).
-    return lu_.factorFlops() / (4.0 * (lu_.solveFlops() + S_.applyFlops()));
-  }
+  // A refresh costs about as much as 16 iterations (a solve and a product) at every
+  // size measured (face_method_benchmark, z-graded H/16, H/24, H/32: 14.8, 14.6, 17.0):
+  // both grow as n k log n with the same ranks.
+  double refreshCost(int) const override { return 16.0; }
   double bytes() const override { return S_.bytes() + lu_.bytes(); }
 
  protected:

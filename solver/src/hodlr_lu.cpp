@@ -29,6 +29,7 @@ void HodlrLU::factorize(const CompressedSchur& S, const FaceDofs& dofs, const Fr
   }
   // Deepest level first, so that children are factorized before their parents; the
   // clusters of a level are independent (the same digits on any thread count).
+  const FlushDenormals ftz;  // the far blocks' small entries (dense_lapack.hpp)
   const auto& levels = tree_->byLevel();
   for (int l = int(levels.size()) - 1; l >= 0; --l) {
     const auto& level = levels[l];
@@ -41,8 +42,6 @@ void HodlrLU::factorize(const CompressedSchur& S, const FaceDofs& dofs, const Fr
         coupling(c, S, lin, tau);
     }
   }
-  factor_flops_ = 0;
-  for (const Node& n : nodes_) factor_flops_ += n.factor_flops;
 }
 
 void HodlrLU::leaf(int c, const CompressedSchur& S, const FaceDofs& dofs, const FrictionLinearization& lin,
@@ -50,12 +49,12 @@ void HodlrLU::leaf(int c, const CompressedSchur& S, const FaceDofs& dofs, const 
   Node& n = nodes_[c];
   const int m = n.end - n.begin, f = S.first(c);
   const Eigen::MatrixXd& D = S.leafBlock(c);
-  Eigen::MatrixXd N(m, m);
+  Eigen::MatrixXf N(m, m);
   for (int i = 0; i < m; ++i) {
     const int p = n.begin + i, a = order_[p];
     for (int j = 0; j < m; ++j) {
       const int q = spos_[n.begin + j] - f;
-      N(i, j) = D(spos_[p] - f, q) - (zpos_[p] >= 0 ? lin.w[a] * D(zpos_[p] - f, q) : 0.0);
+      N(i, j) = float(D(spos_[p] - f, q) - (zpos_[p] >= 0 ? lin.w[a] * D(zpos_[p] - f, q) : 0.0));
     }
   }
   // The friction's 2x2 blocks: a node's tangential unknowns are next to each other.
@@ -69,13 +68,11 @@ void HodlrLU::leaf(int c, const CompressedSchur& S, const FaceDofs& dofs, const 
         if (b < 0) continue;
         const int j = i + (l - k);  // b sits next to a, in the same order
         if (l != k && (j < 0 || j >= m || order_[n.begin + j] != b)) continue;
-        N(i, j) -= d * lin.J[node](k, l);
+        N(i, j) = float(double(N(i, j)) - d * lin.J[node](k, l));
       }
     }
   }
   n.lu.compute(std::move(N));
-  n.factor_flops = 2.0 / 3.0 * double(m) * m * m;
-  n.solve_flops = 2.0 * double(m) * m;
 }
 
 void HodlrLU::coupling(int c, const CompressedSchur& S, const FrictionLinearization& lin, double tau) {
@@ -85,18 +82,19 @@ void HodlrLU::coupling(int c, const CompressedSchur& S, const FrictionLinearizat
   const Node &n0 = nodes_[c0], &n1 = nodes_[c1];
   const int r = S.rankAbove(c, tau);
   const auto U = S.U(c).leftCols(r), V = S.V(c).leftCols(r);
-  const int m0 = n0.end - n0.begin, m1 = n1.end - n1.begin;
   const int f0 = S.first(c0), f1 = S.first(c1);
   // Rows of U (over c0) and V (over c1) for the unknowns, with the w term on the left factor.
-  auto rows = [&](const auto& F, const Node& part, int f, Eigen::MatrixXd& plain, Eigen::MatrixXd& with_w) {
+  auto rows = [&](const auto& F, const Node& part, int f, Eigen::MatrixXf& plain, Eigen::MatrixXf& with_w) {
     const int mp = part.end - part.begin;
     plain.resize(mp, r);
     with_w.resize(mp, r);
     for (int i = 0; i < mp; ++i) {
       const int p = part.begin + i;
-      plain.row(i) = F.row(spos_[p] - f);
-      with_w.row(i) = plain.row(i);
-      if (zpos_[p] >= 0) with_w.row(i) -= lin.w[order_[p]] * F.row(zpos_[p] - f);
+      plain.row(i) = F.row(spos_[p] - f).template cast<float>();
+      if (zpos_[p] >= 0)
+        with_w.row(i) = (F.row(spos_[p] - f) - lin.w[order_[p]] * F.row(zpos_[p] - f)).template cast<float>();
+      else
+        with_w.row(i) = plain.row(i);
     }
   };
   rows(U, n0, f0, n.Y, n.P);
@@ -105,16 +103,13 @@ void HodlrLU::coupling(int c, const CompressedSchur& S, const FrictionLinearizat
   solveIn(c0, n.Z0);
   n.Z1 = n.X;
   solveIn(c1, n.Z1);
-  Eigen::MatrixXd K = Eigen::MatrixXd::Identity(2 * r, 2 * r);
-  gemm(true, false, 1.0, n.Q, n.Z1, 1.0, K.topRightCorner(r, r));
-  gemm(true, false, 1.0, n.Y, n.Z0, 1.0, K.bottomLeftCorner(r, r));
+  Eigen::MatrixXf K = Eigen::MatrixXf::Identity(2 * r, 2 * r);
+  gemm(true, false, 1.0f, n.Q, n.Z1, 1.0f, K.topRightCorner(r, r));
+  gemm(true, false, 1.0f, n.Y, n.Z0, 1.0f, K.bottomLeftCorner(r, r));
   n.K.compute(std::move(K));
-  const double k2 = 2.0 * r;
-  n.solve_flops = n0.solve_flops + n1.solve_flops + 8.0 * r * double(m0 + m1) + 2.0 * k2 * k2;
-  n.factor_flops = r * (n0.solve_flops + n1.solve_flops) + 4.0 * r * r * double(m0 + m1) + 2.0 / 3.0 * k2 * k2 * k2;
 }
 
-void HodlrLU::solveIn(int c, Eigen::Ref<Eigen::MatrixXd> B) const {
+void HodlrLU::solveIn(int c, Eigen::Ref<Eigen::MatrixXf> B) const {
   const Node& n = nodes_[c];
   if (B.rows() == 0) return;
   if (tree_->isLeaf(c)) {
@@ -127,21 +122,22 @@ void HodlrLU::solveIn(int c, Eigen::Ref<Eigen::MatrixXd> B) const {
   solveIn(cl.child[0], B.topRows(m0));
   solveIn(cl.child[1], B.bottomRows(m1));
   if (r == 0) return;
-  Eigen::MatrixXd t(2 * r, B.cols());
-  gemm(true, false, 1.0, n.Q, B.bottomRows(m1), 0.0, t.topRows(r));
-  gemm(true, false, 1.0, n.Y, B.topRows(m0), 0.0, t.bottomRows(r));
+  Eigen::MatrixXf t(2 * r, B.cols());
+  gemm(true, false, 1.0f, n.Q, B.bottomRows(m1), 0.0f, t.topRows(r));
+  gemm(true, false, 1.0f, n.Y, B.topRows(m0), 0.0f, t.bottomRows(r));
   n.K.solveInPlace(t);
-  gemm(false, false, -1.0, n.Z0, t.topRows(r), 1.0, B.topRows(m0));
-  gemm(false, false, -1.0, n.Z1, t.bottomRows(r), 1.0, B.bottomRows(m1));
+  gemm(false, false, -1.0f, n.Z0, t.topRows(r), 1.0f, B.topRows(m0));
+  gemm(false, false, -1.0f, n.Z1, t.bottomRows(r), 1.0f, B.bottomRows(m1));
 }
 
 Eigen::VectorXd HodlrLU::solve(const Eigen::VectorXd& r) const {
   const int nx = int(order_.size());
-  Eigen::MatrixXd b(nx, 1);
-  for (int i = 0; i < nx; ++i) b(i, 0) = r[order_[i]];
+  const FlushDenormals ftz;
+  Eigen::MatrixXf b(nx, 1);
+  for (int i = 0; i < nx; ++i) b(i, 0) = float(r[order_[i]]);
   if (nx > 0) solveIn(0, b);
   Eigen::VectorXd x(nx);
-  for (int i = 0; i < nx; ++i) x[order_[i]] = b(i, 0);
+  for (int i = 0; i < nx; ++i) x[order_[i]] = double(b(i, 0));
   return x;
 }
 
@@ -150,7 +146,7 @@ double HodlrLU::bytes() const {
   for (const Node& v : nodes_)
     n += double(v.lu.size() + v.P.size() + v.Q.size() + v.X.size() + v.Y.size() + v.Z0.size() + v.Z1.size() +
                 v.K.size());
-  return 8.0 * n + 12.0 * double(order_.size());
+  return 4.0 * n + 12.0 * double(order_.size());
 }
 
 }  // namespace groove::detail

@@ -12,6 +12,8 @@
 // cost O(n k^2 log^2 n) per factorization and O(n k log n) per solve. The LU only
 // maps residuals (evaluated with S~) to chord corrections, so its blocks are cut
 // to the coarser tolerance `tau`: fewer ranks, a cheaper refresh, the same answer.
+// For the same reason it is held and solved in single precision, as the dense
+// method's LU is: half the memory traffic of the solves, which are memory-bound.
 #include <Eigen/Dense>
 #include <vector>
 
@@ -27,29 +29,25 @@ class HodlrLU {
                  double tau);
   /// N^-1 r over the face unknowns (NaN or inf where N is singular).
   Eigen::VectorXd solve(const Eigen::VectorXd& r) const;
-  double factorFlops() const { return factor_flops_; }
-  double solveFlops() const { return nodes_.empty() ? 0.0 : nodes_[0].solve_flops; }
   double bytes() const;
 
  private:
   struct Node {
     int begin = 0, end = 0;  // unknown positions
-    DenseLUd lu;                              // a leaf's block
-    Eigen::MatrixXd P, Q, X, Y;               // top right P Q^T, bottom left X Y^T
-    Eigen::MatrixXd Z0, Z1;                   // N_c0^-1 P, N_c1^-1 X
-    DenseLUd K;                               // I + [0, Q^T Z1; Y^T Z0, 0]
-    double solve_flops = 0, factor_flops = 0;
+    PivotedLU<float> lu;                      // a leaf's block
+    Eigen::MatrixXf P, Q, X, Y;               // top right P Q^T, bottom left X Y^T
+    Eigen::MatrixXf Z0, Z1;                   // N_c0^-1 P, N_c1^-1 X
+    PivotedLU<float> K;                       // I + [0, Q^T Z1; Y^T Z0, 0]
   };
   void leaf(int c, const CompressedSchur& S, const FaceDofs& dofs, const FrictionLinearization& lin, double d);
   void coupling(int c, const CompressedSchur& S, const FrictionLinearization& lin, double tau);
-  void solveIn(int c, Eigen::Ref<Eigen::MatrixXd> B) const;  // B := N_c^-1 B
+  void solveIn(int c, Eigen::Ref<Eigen::MatrixXf> B) const;  // B := N_c^-1 B
 
   const ClusterTree* tree_ = nullptr;
   std::vector<Node> nodes_;
   std::vector<int> order_;  // unknown position -> face unknown
   std::vector<int> zpos_;   // unknown position -> position of its node's u_z row in S~, or -1
   std::vector<int> spos_;   // unknown position -> its own position in S~
-  double factor_flops_ = 0;
 };
 
 }  // namespace groove::detail
