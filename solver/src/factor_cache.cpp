@@ -1,5 +1,6 @@
 #include "factor_cache.hpp"
 
+#include <cstdlib>
 #include <stdexcept>
 
 #include "sparse_util.hpp"
@@ -50,12 +51,7 @@ FactorCache::Entry& FactorCache::at(int rung, double d) {
   if (it != entries_.end()) {
     e = it->second.get();
   } else {
-    if (static_cast<int>(entries_.size()) >= opt_.cache) {  // evict the least recently used
-      auto lru = entries_.begin();
-      for (auto j = entries_.begin(); j != entries_.end(); ++j)
-        if (j->second->used < lru->second->used) lru = j;
-      entries_.erase(lru);
-    }
+    if (static_cast<int>(entries_.size()) >= opt_.cache) entries_.erase(victim(rung));
     const double t0 = now();
     if (!pattern_) analyze(d);
     auto ne = std::make_unique<Entry>();
@@ -76,6 +72,21 @@ FactorCache::Entry& FactorCache::at(int rung, double d) {
     e->contact = dofs_.key;
   }
   return *e;
+}
+
+// The rung farthest from the one being made, the least recently used among equals.
+// A run's steps move through the ladder by neighbouring rungs (a slip takes them
+// down and back up), so the far rungs are the ones needed last: on the rung
+// sequence of a z-graded H/12 run (46 rungs, 19,145 uses, 3 bulk slips) a cache of
+// 24 refactorizes 307 times this way against 677 for least-recently-used (228 at
+// best, knowing the future); of 16, 869 against 1,101.
+std::map<int, std::unique_ptr<FactorCache::Entry>>::iterator FactorCache::victim(int rung) {
+  auto v = entries_.begin();
+  for (auto j = entries_.begin(); j != entries_.end(); ++j) {
+    const int dj = std::abs(j->first - rung), dv = std::abs(v->first - rung);
+    if (dj > dv || (dj == dv && j->second->used < v->second->used)) v = j;
+  }
+  return v;
 }
 
 void FactorCache::dropLinearizations() {

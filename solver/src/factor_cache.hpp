@@ -2,7 +2,8 @@
 // FactorCache (private to solver/src): the implicit integrator's factorizations of
 // A(d) = M + d C + d^2 K, one per rung of the step-size ladder, the contact face
 // ordered last (SchurFactor), each with its face system (face_system.hpp) for the
-// current contact state. At most `capacity` are kept; the least recently used goes.
+// current contact state. At most `capacity` are kept; the rung farthest from the
+// one being made goes (victim()).
 #include <Eigen/Core>
 #include <map>
 #include <memory>
@@ -55,6 +56,7 @@ class FactorCache {
   const ImplicitOptions& opt_;
   ImplicitStats& stats_;
   fem::SparseMatrix permuted(double d) const;  // A(d) over [bulk, face]
+  std::map<int, std::unique_ptr<Entry>>::iterator victim(int rung);
   std::unique_ptr<SchurFactor> pattern_;            // the symbolic analysis
   long nonzeros_ = 0;                               // of A
   std::map<int, std::unique_ptr<Entry>> entries_;  // by rung

@@ -1,0 +1,75 @@
+// FactorCache: what it keeps when full, and that a factorization made again is
+// the one it evicted.
+#include <gtest/gtest.h>
+
+#include "groove/geometry/generator.hpp"
+#include "groove/solver/implicit_integrator.hpp"
+#include "../../solver/src/face_dofs.hpp"
+#include "../../solver/src/factor_cache.hpp"
+
+using namespace groove;
+using namespace groove::detail;
+
+namespace {
+struct SmallBlock {
+  BlockModel block = [] {
+    GrooveDesign g;
+    g.L = 1.0;
+    g.phi = 0;
+    MeshOptions mo;
+    mo.dx = 0.25;
+    mo.half = true;
+    return BlockModel(generateMesh(g, mo), g, Material{}, Friction{}, Loading{});
+  }();
+  fem::SparseMatrix K = block.bulk().stiffness(), C = block.bulk().viscosity();
+  Eigen::VectorXd M = block.mass();
+  FaceDofs dofs{block};
+  SmallBlock() { dofs.classify(std::vector<Gap>(dofs.nodes(), Gap::Closed)); }
+};
+
+std::vector<int> rungs(const FactorCache& c) {
+  std::vector<int> r;
+  for (const auto& [k, e] : c.entries()) r.push_back(k);
+  return r;
+}
+}  // namespace
+
+// Full, it evicts the rung farthest from the one it makes (not the least recently
+// used): with {0, 5, 4} cached (0 the oldest), making 1 evicts 5, so 0 is still
+// there when the step comes back to it.
+TEST(FactorCache, EvictsTheRungFarthestFromTheOneItMakes) {
+  SmallBlock b;
+  ImplicitOptions opt;
+  opt.cache = 3;
+  opt.face_solver = "dense";
+  ImplicitStats stats;
+  FactorCache cache(b.K, b.C, b.M, b.dofs, opt, stats);
+  auto d = [](int k) { return 1e-3 * std::exp2(k / 2.0); };
+  for (int k : {0, 5, 4, 1}) cache.at(k, d(k));
+  EXPECT_EQ(rungs(cache), (std::vector<int>{0, 1, 4}));
+  cache.at(0, d(0));
+  EXPECT_EQ(stats.factorizations, 4);
+  // Ties go to the least recently used: 4 and 0 are 2 from 2, and 4 is older.
+  cache.at(2, d(2));
+  EXPECT_EQ(rungs(cache), (std::vector<int>{0, 1, 2}));
+}
+
+// A factorization evicted and made again is the same to every digit (the same
+// matrix, ordering and symbolic analysis), so a cache cut by memory changes the
+// work, not the solves.
+TEST(FactorCache, AFactorizationMadeAgainIsTheSame) {
+  SmallBlock b;
+  ImplicitOptions opt;
+  opt.cache = 1;
+  opt.face_solver = "dense";
+  ImplicitStats stats;
+  FactorCache cache(b.K, b.C, b.M, b.dofs, opt, stats);
+  const int n = int(b.dofs.bulk.size() + b.dofs.face.size());
+  const Eigen::VectorXd r = Eigen::VectorXd::LinSpaced(n, -1.0, 1.0);
+  Eigen::VectorXd y;
+  const Eigen::VectorXd g0 = cache.at(0, 0.01).schur.condense(r, y);
+  cache.at(3, 0.03);
+  const Eigen::VectorXd g1 = cache.at(0, 0.01).schur.condense(r, y);
+  EXPECT_EQ(stats.factorizations, 3);
+  EXPECT_EQ((g1 - g0).cwiseAbs().maxCoeff(), 0.0);
+}
