@@ -178,8 +178,8 @@ void SimulateCommand::declare(ParamRegistry& r) {
   r.add("integrator", "face-solver", &implicit_.face_solver,
         "implicit: the contact-face method: dense (chord Newton on a dense LU), krylov (Newton "
         "with GMRES, the dense LU its preconditioner), hodlr (S and the LU in hierarchical low-rank "
-        "form: near-linear in the face size), or auto (the fastest measured for the face size: "
-        "dense so far)");
+        "form, for large faces), or auto (hodlr from 4,000 face unknowns, about z-graded H/32; "
+        "dense below)");
   r.add("integrator", "face-tol", &implicit_.face_tol,
         "implicit, hodlr: the compression tolerance of S per block, relative to its largest diagonal "
         "entry, in (0, 0.01)", "-");

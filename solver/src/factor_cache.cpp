@@ -40,9 +40,11 @@ double FactorCache::entryBytes() const {
 
 double FactorCache::transientBytes() const {
   // While it runs: A, its permuted copy and lower triangle (12 bytes a nonzero
-  // each), and L_tt read out of the supernodes (nt^2 doubles) before S = L_tt L_tt^T.
+  // each), and L_tt read out of the supernodes (nt^2 doubles) before S = L_tt L_tt^T;
+  // a method that releases S holds it here until it has its own form.
   const double nt = double(dofs_.face.size());
-  return 36.0 * double(nonzeros_) + 8.0 * nt * nt;
+  const double s = faceSystemNeedsDenseSchur(opt_.face_solver) ? 0.0 : 8.0 * nt * nt;
+  return 36.0 * double(nonzeros_) + 8.0 * nt * nt + s;
 }
 
 FactorCache::Entry& FactorCache::at(int rung, double d) {

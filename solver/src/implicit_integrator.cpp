@@ -15,6 +15,15 @@ namespace groove {
 
 using detail::now;
 
+namespace {
+// auto: the hierarchical face method from this many face unknowns (z-graded H/32 has
+// 4,257): there a dense refresh costs 5 times a hierarchical one and the face blocks
+// 2.7 times the memory (face_method_benchmark); at H/24 (2,425) the runs' face Newton
+// was 3.2 times faster but the compression added to the factorizations that dominate
+// (first 1,000 steps, cache cut to 11 and 13: 1,738 s dense, 1,764 s hodlr).
+constexpr int kHodlrFromUnknowns = 4000;
+}  // namespace
+
 void ImplicitOptions::validate() const {
   require("tol", tol, openInterval(0.0, 1.0));
   require("dt-initial", dt_initial, positive());
@@ -52,7 +61,8 @@ ImplicitIntegrator::ImplicitIntegrator(const BlockModel& block, const Relaxation
     if (relaxed.state[i] == ContactState::Open) gap_[i] = Gap::Open;
   dofs_ = std::make_unique<detail::FaceDofs>(block);
   dofs_->classify(gap_);
-  if (opt_.face_solver == "auto") opt_.face_solver = "dense";  // (see ImplicitOptions::face_solver)
+  if (opt_.face_solver == "auto")  // (see ImplicitOptions::face_solver)
+    opt_.face_solver = dofs_->unknowns() >= kHodlrFromUnknowns ? "hodlr" : "dense";
   cache_ = std::make_unique<detail::FactorCache>(K_, C_, M_, *dofs_, opt_, stats_);
   h_ = h_ref_ = opt_.fixed_dt > 0 ? opt_.fixed_dt : opt_.dt_initial;
   planMemory();

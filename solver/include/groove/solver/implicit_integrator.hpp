@@ -60,10 +60,10 @@ struct ImplicitOptions {
   bool single_solves = true;
   /// The contact-face method: dense (chord Newton on a dense LU, refreshed when it
   /// stops paying), krylov (Newton with GMRES on the exact Jacobian, the dense LU
-  /// its preconditioner, refreshed when GMRES stalls), or auto: the one measured
-  /// fastest for the face's size, dense at every size so far (krylov refreshes a
-  /// third as often but its matrix-vector products, memory-bound, cost more: face
-  /// Newton 140 s against 109 s over z-graded H/24's first 300 steps).
+  /// its preconditioner, refreshed when GMRES stalls), hodlr (S and the chord LU in
+  /// hierarchical low-rank form: a refresh n^1.8 against n^2.9, storage n^1.6
+  /// against n^2), or auto: hodlr from 4,000 face unknowns (z-graded H/32), dense
+  /// below (krylov's memory-bound products cost more than the refreshes it saves).
   std::string face_solver = "auto";
   /// hodlr: the compression's 2-norm tolerance per block, relative to the largest
   /// diagonal entry of S (|S - S~|_2 <= (levels - 1) face_tol max S_ii).
