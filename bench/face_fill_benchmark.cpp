@@ -19,6 +19,7 @@
 #include "groove/solver/block.hpp"
 #include "groove/solver/schur_factor.hpp"
 #include "bench_util.hpp"
+#include "z_graded_block.hpp"
 #include "iteration_matrix.hpp"
 
 using namespace groove;
@@ -30,15 +31,7 @@ int main(int argc, char** argv) {
   std::printf("%5s %7s %7s %6s | %-30s | %-36s\n", "H/dx", "nodes", "n_b", "n_t",
               "A_bb alone: factor s  MiB  solve s", "face last: factor s  MiB  (S MiB)  solve s");
   for (int div : divs) {
-    GrooveDesign g;
-    g.phi = 0;
-    MeshOptions mo;
-    mo.dx = 1.0 / div;
-    mo.half = true;
-    mo.grading = 1.2;
-    mo.dx_max = 0.25;
-    mo.uniform_y = true;
-    const BlockModel b(generateMesh(g, mo), g, Material{}, Friction{}, Loading{});
+    const BlockModel b = zGradedFlatBlock(div);
     const int n = b.numDofs();
     const SpMat A = iterationMatrix(b);
     // bulk: free dofs off the face; face: the contact nodes' free dofs, last

@@ -16,6 +16,7 @@
 #include "../solver/src/face_dofs.hpp"
 #include "../solver/src/factor_cache.hpp"
 #include "bench_util.hpp"
+#include "z_graded_block.hpp"
 
 using namespace groove;
 using namespace groove::detail;
@@ -32,15 +33,7 @@ int main(int argc, char** argv) {
   std::printf("%5s %6s | %-40s | %-52s | %9s\n", "H/dx", "n_x", "dense: make  refresh    solve  product   MiB",
               "hodlr: make  refresh    solve  product   MiB  rank", "rel.diff");
   for (int div : divs) {
-    GrooveDesign g;
-    g.phi = 0;
-    MeshOptions mo;
-    mo.dx = 1.0 / div;
-    mo.half = true;
-    mo.grading = 1.2;
-    mo.dx_max = 0.25;
-    mo.uniform_y = true;
-    const BlockModel b(generateMesh(g, mo), g, Material{}, Friction{}, Loading{});
+    const BlockModel b = zGradedFlatBlock(div);
     fem::SparseMatrix K = b.bulk().stiffness(), C = b.bulk().viscosity();
     const Eigen::VectorXd M = b.mass();
     FaceDofs dofs(b);
