@@ -18,9 +18,10 @@ using detail::now;
 namespace {
 // auto: the hierarchical face method from this many face unknowns (z-graded H/32 has
 // 4,257): there a dense refresh costs 5 times a hierarchical one and the face blocks
-// 2.7 times the memory (face_method_benchmark); at H/24 (2,425) the runs' face Newton
-// was 3.2 times faster but the compression added to the factorizations that dominate
-// (first 1,000 steps, cache cut to 11 and 13: 1,738 s dense, 1,764 s hodlr).
+// 2.7 times the memory, at H/48 14 and 4 times (face_method_benchmark); at H/24
+// (2,425) the runs' face Newton was 3.2 times faster but the compression added to the
+// factorizations that dominate (first 1,000 steps, cache cut to 11 and 13: 1,738 s
+// dense, 1,764 s hodlr).
 constexpr int kHodlrFromUnknowns = 4000;
 }  // namespace
 

@@ -61,7 +61,7 @@ struct ImplicitOptions {
   /// The contact-face method: dense (chord Newton on a dense LU, refreshed when it
   /// stops paying), krylov (Newton with GMRES on the exact Jacobian, the dense LU
   /// its preconditioner, refreshed when GMRES stalls), hodlr (S and the chord LU in
-  /// hierarchical low-rank form: a refresh n^1.9 against n^2.9, storage n^1.6
+  /// hierarchical low-rank form: a refresh n^1.9 against n^3, storage n^1.55
   /// against n^2), or auto: hodlr from 4,000 face unknowns (z-graded H/32), dense
   /// below (krylov's memory-bound products cost more than the refreshes it saves).
   std::string face_solver = "auto";
