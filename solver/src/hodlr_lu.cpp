@@ -29,12 +29,14 @@ void HodlrLU::factorize(const CompressedSchur& S, const FaceDofs& dofs, const Fr
   }
   // Deepest level first, so that children are factorized before their parents; the
   // clusters of a level are independent (the same digits on any thread count).
-  const FlushDenormals ftz;  // the far blocks' small entries (dense_lapack.hpp)
   const auto& levels = tree_->byLevel();
   for (int l = int(levels.size()) - 1; l >= 0; --l) {
     const auto& level = levels[l];
 #pragma omp parallel for schedule(dynamic)
     for (std::size_t j = 0; j < level.size(); ++j) {
+      // On whichever thread runs it (the flush mode is per thread): the far blocks'
+      // small entries would otherwise be denormal, slower and rounded otherwise.
+      const FlushDenormals ftz;
       const int c = level[j];
       if (tree_->isLeaf(c))
         leaf(c, S, dofs, lin, d);
