@@ -27,6 +27,7 @@ class CompressedSchur {
   void apply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const;
 
   const ClusterTree& tree() const { return tree_; }
+  int size() const { return int(perm_.size()); }  ///< face dofs
   /// Face dof -> position: every cluster's dofs are the positions [first(c), first(c+1 past)).
   int position(int face_dof) const { return pos_[face_dof]; }
   int first(int c) const { return first_[c]; }

@@ -77,14 +77,15 @@ std::unique_ptr<FaceSystem> makeFaceSystem(const std::string& method, const Schu
 
 bool faceSystemNeedsDenseSchur(const std::string& method) { return method != "hodlr"; }
 
-double faceSystemBytes(const std::string& method, const FaceDofs& dofs, int rank) {
+double faceSystemBytes(const std::string& method, const FaceDofs& dofs) {
   const double nx = dofs.unknowns(), nn = dofs.nodes(), nf = double(dofs.face.size());
   if (method == "dense" || method == "krylov")
     return 8.0 * nx * nx + 8.0 * nn * nx + 4.0 * nx * nx + 4.0 * nx;  // S, G_z, the float LU, pivots
   if (method != "hodlr") throw std::invalid_argument("face-solver: unknown method '" + method + "'");
   // Leaves of 32 nodes (3 dofs each) dense in S~ and in the LU; per level, U and V
-  // over the whole face in S~, and P, Q, X, Y, Z0, Z1 over the unknowns in the LU.
-  const double leaf = 96.0, levels = std::max(1.0, std::ceil(std::log2(std::max(nn / 32.0, 1.0))));
+  // over the whole face in S~, and P, Q, X, Y, Z0, Z1 over the unknowns in the LU, at
+  // rank 48 (the plan of z-graded H/24 came within 0.2% of its run's peak).
+  const double rank = 48.0, leaf = 96.0, levels = std::max(1.0, std::ceil(std::log2(std::max(nn / 32.0, 1.0))));
   return 8.0 * (nf * leaf + nx * leaf + levels * rank * (2.0 * nf + 6.0 * nx));
 }
 

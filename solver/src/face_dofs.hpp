@@ -40,13 +40,17 @@ class FaceDofs {
   /// a and b: where the friction's 2x2 blocks sit in the face Jacobian.
   template <class F>
   void forEachFrictionBlock(F&& f) const {
-    for (int i = 0; i < nodes(); ++i)
-      for (int k = 0; k < 2; ++k) {
-        const int a = tslot[2 * i + k];
-        if (a < 0) continue;
-        for (int l = 0; l < 2; ++l)
-          if (const int b = tslot[2 * i + l]; b >= 0) f(i, k, l, a, b);
-      }
+    for (int i = 0; i < nodes(); ++i) forEachFrictionBlockOf(i, f);
+  }
+  /// The same for one contact node.
+  template <class F>
+  void forEachFrictionBlockOf(int i, F&& f) const {
+    for (int k = 0; k < 2; ++k) {
+      const int a = tslot[2 * i + k];
+      if (a < 0) continue;
+      for (int l = 0; l < 2; ++l)
+        if (const int b = tslot[2 * i + l]; b >= 0) f(i, k, l, a, b);
+    }
   }
   int nodes() const { return int(zface.size()); }
   bool open(int node) const { return gap[node] == Gap::Open; }

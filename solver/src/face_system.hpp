@@ -66,8 +66,8 @@ std::unique_ptr<FaceSystem> makeFaceSystem(const std::string& method, const Schu
                                            const FaceDofs& dofs, double rtol);
 std::unique_ptr<FaceSystem> makeHodlrFaceSystem(const SchurFactor& factor, const FaceDofs& dofs, double rtol);
 /// Bytes one face system of `method` will hold for the contact state of `dofs`
-/// (hodlr: at the ranks `rank`, which are known only once compressed).
-double faceSystemBytes(const std::string& method, const FaceDofs& dofs, int rank = 48);
+/// (hodlr: at an assumed rank, since the ranks are known only once compressed).
+double faceSystemBytes(const std::string& method, const FaceDofs& dofs);
 /// Whether the method reads the factor's dense S again after it is made (dense,
 /// krylov: at each contact change); hodlr does not, so the factor can release it.
 bool faceSystemNeedsDenseSchur(const std::string& method);

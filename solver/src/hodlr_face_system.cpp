@@ -25,6 +25,7 @@ class HodlrFaceSystem : public FaceSystem {
     for (int i = 0; i < dofs.nodes(); ++i)
       if (!dofs.open(i)) zclosed_[i] = dofs.zface[i];
     last_x_.resize(0);
+    lu_.setUnknowns(S_, dofs);
     dropLinearization();
   }
   // The Newton's residual asks for S x and G_z x at the same x: one product serves both.
@@ -53,15 +54,13 @@ class HodlrFaceSystem : public FaceSystem {
  private:
   const Eigen::VectorXd& product(const Eigen::VectorXd& x) const {
     if (last_x_.size() != x.size() || last_x_ != x) {
-      Eigen::VectorXd xf = Eigen::VectorXd::Zero(S_.tree().order().empty() ? 0 : Eigen::Index(full_size()));
+      Eigen::VectorXd xf = Eigen::VectorXd::Zero(S_.size());
       for (std::size_t a = 0; a < xface_.size(); ++a) xf[xface_[a]] = x[a];
       S_.apply(xf, last_y_);
       last_x_ = x;
     }
     return last_y_;
   }
-  int full_size() const { return S_.last(0); }
-
   // The chord LU's tolerance relative to max S_ii (at least the residual's).
   static constexpr double kLuTolerance = 1e-5;
   CompressedSchur S_;

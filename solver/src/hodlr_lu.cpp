@@ -5,8 +5,7 @@
 
 namespace groove::detail {
 
-void HodlrLU::factorize(const CompressedSchur& S, const FaceDofs& dofs, const FrictionLinearization& lin,
-                        double d, double tau) {
+void HodlrLU::setUnknowns(const CompressedSchur& S, const FaceDofs& dofs) {
   tree_ = &S.tree();
   const auto& cl = tree_->clusters();
   const int nx = dofs.unknowns();
@@ -15,10 +14,12 @@ void HodlrLU::factorize(const CompressedSchur& S, const FaceDofs& dofs, const Fr
   std::iota(order_.begin(), order_.end(), 0);
   std::sort(order_.begin(), order_.end(),
             [&](int a, int b) { return S.position(dofs.xface[a]) < S.position(dofs.xface[b]); });
+  where_.resize(nx);
   spos_.resize(nx);
   zpos_.assign(nx, -1);
   for (int i = 0; i < nx; ++i) {
     const int a = order_[i];
+    where_[a] = i;
     spos_[i] = S.position(dofs.xface[a]);
     if (const int node = dofs.gz_row[a]; node >= 0 && !dofs.open(node)) zpos_[i] = S.position(dofs.zface[node]);
   }
@@ -27,6 +28,10 @@ void HodlrLU::factorize(const CompressedSchur& S, const FaceDofs& dofs, const Fr
     nodes_[c].begin = int(std::lower_bound(spos_.begin(), spos_.end(), S.first(int(c))) - spos_.begin());
     nodes_[c].end = int(std::lower_bound(spos_.begin(), spos_.end(), S.last(int(c))) - spos_.begin());
   }
+}
+
+void HodlrLU::factorize(const CompressedSchur& S, const FaceDofs& dofs, const FrictionLinearization& lin,
+                        double d, double tau) {
   // Deepest level first, so that children are factorized before their parents; the
   // clusters of a level are independent (the same digits on any thread count).
   const auto& levels = tree_->byLevel();
@@ -59,21 +64,12 @@ void HodlrLU::leaf(int c, const CompressedSchur& S, const FaceDofs& dofs, const 
       N(i, j) = float(D(spos_[p] - f, q) - (zpos_[p] >= 0 ? lin.w[a] * D(zpos_[p] - f, q) : 0.0));
     }
   }
-  // The friction's 2x2 blocks: a node's tangential unknowns are next to each other.
-  for (int i = 0; i < m; ++i) {
-    const int a = order_[n.begin + i], node = dofs.gz_row[a];
-    if (node < 0) continue;
-    for (int k = 0; k < 2; ++k) {
-      if (dofs.tslot[2 * node + k] != a) continue;
-      for (int l = 0; l < 2; ++l) {
-        const int b = dofs.tslot[2 * node + l];
-        if (b < 0) continue;
-        const int j = i + (l - k);  // b sits next to a, in the same order
-        if (l != k && (j < 0 || j >= m || order_[n.begin + j] != b)) continue;
-        N(i, j) = float(double(N(i, j)) - d * lin.J[node](k, l));
-      }
-    }
-  }
+  // The friction's 2x2 blocks: a node's unknowns are all in its leaf.
+  for (int t = tree_->clusters()[c].begin; t < tree_->clusters()[c].end; ++t)
+    dofs.forEachFrictionBlockOf(tree_->order()[t], [&](int i, int k, int l, int a, int b) {
+      const int ia = where_[a] - n.begin, ib = where_[b] - n.begin;
+      N(ia, ib) = float(double(N(ia, ib)) - d * lin.J[i](k, l));
+    });
   n.lu.compute(std::move(N));
 }
 

@@ -25,6 +25,9 @@ namespace groove::detail {
 
 class HodlrLU {
  public:
+  /// Where the unknowns of the contact state of `dofs` sit in S~'s clusters (once
+  /// per contact state; every factorize() until the next uses it).
+  void setUnknowns(const CompressedSchur& S, const FaceDofs& dofs);
   void factorize(const CompressedSchur& S, const FaceDofs& dofs, const FrictionLinearization& lin, double d,
                  double tau);
   /// N^-1 r over the face unknowns (NaN or inf where N is singular).
@@ -46,6 +49,7 @@ class HodlrLU {
   const ClusterTree* tree_ = nullptr;
   std::vector<Node> nodes_;
   std::vector<int> order_;  // unknown position -> face unknown
+  std::vector<int> where_;  // face unknown -> unknown position
   std::vector<int> zpos_;   // unknown position -> position of its node's u_z row in S~, or -1
   std::vector<int> spos_;   // unknown position -> its own position in S~
 };

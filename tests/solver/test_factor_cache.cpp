@@ -24,7 +24,14 @@ struct SmallBlock {
   fem::SparseMatrix K = block.bulk().stiffness(), C = block.bulk().viscosity();
   Eigen::VectorXd M = block.mass();
   FaceDofs dofs{block};
-  SmallBlock() { dofs.classify(std::vector<Gap>(dofs.nodes(), Gap::Closed)); }
+  ImplicitOptions opt;
+  ImplicitStats stats;
+  explicit SmallBlock(int capacity) {
+    dofs.classify(std::vector<Gap>(dofs.nodes(), Gap::Closed));
+    opt.cache = capacity;
+    opt.face_solver = "dense";
+  }
+  FactorCache cache() { return FactorCache(K, C, M, dofs, opt, stats); }
 };
 
 std::vector<int> rungs(const FactorCache& c) {
@@ -38,17 +45,13 @@ std::vector<int> rungs(const FactorCache& c) {
 // used): with {0, 5, 4} cached (0 the oldest), making 1 evicts 5, so 0 is still
 // there when the step comes back to it.
 TEST(FactorCache, EvictsTheRungFarthestFromTheOneItMakes) {
-  SmallBlock b;
-  ImplicitOptions opt;
-  opt.cache = 3;
-  opt.face_solver = "dense";
-  ImplicitStats stats;
-  FactorCache cache(b.K, b.C, b.M, b.dofs, opt, stats);
+  SmallBlock b(3);
+  FactorCache cache = b.cache();
   auto d = [](int k) { return 1e-3 * std::exp2(k / 2.0); };
   for (int k : {0, 5, 4, 1}) cache.at(k, d(k));
   EXPECT_EQ(rungs(cache), (std::vector<int>{0, 1, 4}));
   cache.at(0, d(0));
-  EXPECT_EQ(stats.factorizations, 4);
+  EXPECT_EQ(b.stats.factorizations, 4);
   // Ties go to the least recently used: 4 and 0 are 2 from 2, and 4 is older.
   cache.at(2, d(2));
   EXPECT_EQ(rungs(cache), (std::vector<int>{0, 1, 2}));
@@ -58,18 +61,14 @@ TEST(FactorCache, EvictsTheRungFarthestFromTheOneItMakes) {
 // matrix, ordering and symbolic analysis), so a cache cut by memory changes the
 // work, not the solves.
 TEST(FactorCache, AFactorizationMadeAgainIsTheSame) {
-  SmallBlock b;
-  ImplicitOptions opt;
-  opt.cache = 1;
-  opt.face_solver = "dense";
-  ImplicitStats stats;
-  FactorCache cache(b.K, b.C, b.M, b.dofs, opt, stats);
+  SmallBlock b(1);
+  FactorCache cache = b.cache();
   const int n = int(b.dofs.bulk.size() + b.dofs.face.size());
   const Eigen::VectorXd r = Eigen::VectorXd::LinSpaced(n, -1.0, 1.0);
   Eigen::VectorXd y;
   const Eigen::VectorXd g0 = cache.at(0, 0.01).schur.condense(r, y);
   cache.at(3, 0.03);
   const Eigen::VectorXd g1 = cache.at(0, 0.01).schur.condense(r, y);
-  EXPECT_EQ(stats.factorizations, 3);
+  EXPECT_EQ(b.stats.factorizations, 3);
   EXPECT_EQ((g1 - g0).cwiseAbs().maxCoeff(), 0.0);
 }

@@ -124,6 +124,7 @@ TEST(HodlrLU, SolvesTheNewtonMatrixAsADenseLU) {
       }
     dofs.forEachFrictionBlock([&](int i, int k, int l, int a, int b) { N(a, b) -= d * lin.J[i](k, l); });
     HodlrLU lu;
+    lu.setUnknowns(c, dofs);
     lu.factorize(c, dofs, lin, d, c.tau());
     const Eigen::VectorXd r = Eigen::VectorXd::LinSpaced(nx, -1.0, 2.0);
     const Eigen::VectorXd x = lu.solve(r), xd = N.partialPivLu().solve(r);
