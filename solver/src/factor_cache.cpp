@@ -40,11 +40,12 @@ double FactorCache::entryBytes() const {
 
 double FactorCache::transientBytes() const {
   // While it runs: A, its permuted copy and lower triangle (12 bytes a nonzero
-  // each), and L_tt read out of the supernodes (nt^2 doubles) before S = L_tt L_tt^T;
-  // a method that releases S holds it here until it has its own form.
+  // each), L_tt read out of the supernodes (nt^2 doubles) before S = L_tt L_tt^T,
+  // and the double values a single-precision factor frees; a method that releases S
+  // holds it here until it has its own form.
   const double nt = double(dofs_.face.size());
   const double s = faceSystemNeedsDenseSchur(opt_.face_solver) ? 0.0 : 8.0 * nt * nt;
-  return 36.0 * double(nonzeros_) + 8.0 * nt * nt + s;
+  return 36.0 * double(nonzeros_) + 8.0 * nt * nt + s + pattern_->factorizingBytes(opt_.single_solves);
 }
 
 FactorCache::Entry& FactorCache::at(int rung, double d) {

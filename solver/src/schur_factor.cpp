@@ -15,7 +15,29 @@ struct SchurFactor::Impl {
   cholmod_common c;
   cholmod_factor* L = nullptr;
   std::vector<int> perm;  // factored row k is the original dof perm[k]
-  std::vector<float> xf;  // the supernodes' values in single precision (setSinglePrecision)
+  // The leading supernodes' values in single precision (setSinglePrecision): a
+  // single-precision factor keeps only these, its double values having served S.
+  std::vector<float> xf;
+  // The values the solves read: every leading supernode's, and of one that straddles
+  // the boundary only its leading columns (the first nsrow x nc of its column-major
+  // block; the rest is L_tt).
+  long leadingValues(int nb) const {
+    const int* super = static_cast<const int*>(L->super);
+    const int* px = static_cast<const int*>(L->px);
+    const int* pi = static_cast<const int*>(L->pi);
+    std::size_t k = 0;
+    while (k + 1 < L->nsuper && super[k + 1] <= nb) ++k;
+    if (super[k] >= nb) return px[k];
+    const long nc = std::min(super[k + 1], nb) - super[k], nsrow = pi[k + 1] - pi[k];
+    return px[k] + nsrow * nc;
+  }
+  bool dropped = false;  // the double values freed
+  void dropDoubleValues() {
+    dropped = true;
+    L->x = cholmod_free(L->xsize, sizeof(double), L->x, &c);
+    L->xsize = 0;
+    L->xtype = CHOLMOD_PATTERN;
+  }
   Impl() {
     singleThreadedBlas();
     cholmod_start(&c);
@@ -101,10 +123,16 @@ void SchurFactor::analyzeOnly(const Eigen::SparseMatrix<double>& A, int nb) {
 double SchurFactor::bytes(bool single, bool schur) const {
   const Impl& m = *impl_;
   if (!m.L || !m.L->is_super) return 0;
-  const double values = double(m.L->xsize);
+  const double values = single ? 4.0 * double(m.leadingValues(nb_)) : 8.0 * double(m.L->xsize);
   const double ints = double(m.L->ssize) + 3.0 * double(m.L->nsuper + 1) + 3.0 * double(m.L->n);
   const double nt = double(n_ - nb_);
-  return values * (single ? 12.0 : 8.0) + 4.0 * ints + (schur ? 8.0 * nt * nt : 0.0);
+  return values + 4.0 * ints + (schur ? 8.0 * nt * nt : 0.0);
+}
+
+double SchurFactor::factorizingBytes(bool single) const {
+  const Impl& m = *impl_;
+  if (!m.L || !m.L->is_super || !single) return 0;
+  return 8.0 * double(m.L->xsize);
 }
 
 bool SchurFactor::compute(const Eigen::SparseMatrix<double>& A, int nb, const SchurFactor* like) {
@@ -126,8 +154,10 @@ bool SchurFactor::compute(const Eigen::SparseMatrix<double>& A, int nb, const Sc
   } else {
     analyze(lower, nb);
   }
+  m.dropped = false;
   cholmod_factorize(&cs, m.L, &m.c);
   m.xf.clear();
+  m.xf.shrink_to_fit();
   if (m.c.status != CHOLMOD_OK || m.L->minor != m.L->n) return false;
   if (!m.L->is_super) throw std::logic_error("SchurFactor: CHOLMOD gave a simplicial factor");
 
@@ -237,12 +267,18 @@ void back(const Supernodes<T>& sn, int nb, T* x) {
 }  // namespace
 
 void SchurFactor::setSinglePrecision(bool single) {
-  single_ = single;
   Impl& m = *impl_;
-  m.xf.clear();
-  if (!single || !m.L) return;
+  if (!single) {
+    if (m.dropped) throw std::logic_error("SchurFactor: a single-precision factor has no double values left");
+    single_ = false;
+    m.xf.clear();
+    return;
+  }
+  single_ = true;
+  if (!m.L || !m.L->is_super || !m.L->x) return;  // (compute() makes the copy)
   const auto* x = static_cast<const double*>(m.L->x);
-  m.xf.assign(x, x + static_cast<const int*>(m.L->px)[m.L->nsuper]);
+  m.xf.assign(x, x + m.leadingValues(nb_));
+  m.dropDoubleValues();
 }
 
 // One sweep (forward or back) in the factor's precision.
@@ -291,7 +327,7 @@ Eigen::VectorXd SchurFactor::solveLeading(const Eigen::VectorXd& r) const {
 long SchurFactor::factorNonZeros() const {
   const Impl& m = *impl_;
   if (!m.L) return 0;
-  if (m.L->is_super) return long(static_cast<const int*>(m.L->px)[m.L->nsuper]);
+  if (m.L->is_super) return long(static_cast<const int*>(m.L->px)[m.L->nsuper]);  // (also without values)
   return long(m.c.lnz);
 }
 

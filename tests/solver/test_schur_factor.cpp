@@ -111,6 +111,37 @@ TEST(SchurFactor, SinglePrecisionSolvesAreAccurateForCorrections) {
   EXPECT_LT((x - x_true).norm(), 1e-3 * e_single * x_true.norm());
 }
 
+// A single-precision factor keeps only the float values of its leading columns (the
+// double ones have served S): a third of the memory or less, the same solves as a double
+// factor made single afterwards, and no way back to double.
+TEST(SchurFactor, SinglePrecisionFactorKeepsOnlyTheFloatValuesItSolvesWith) {
+  const int nt = 9 * 7, n = 9 * 7 * 6, nb = n - nt;
+  const Eigen::SparseMatrix<double> A = faceLastGrid();
+  SchurFactor sd, sf, later;
+  sf.setSinglePrecision(true);
+  ASSERT_TRUE(sd.compute(A, nb));
+  ASSERT_TRUE(sf.compute(A, nb));
+  ASSERT_TRUE(later.compute(A, nb));
+  // The plan (from the symbolic analysis): 4 bytes a leading value held, 8 for every
+  // value while factorizing.
+  SchurFactor plan;
+  plan.analyzeOnly(A, nb);
+  const double ints = plan.bytes(false, false) - plan.factorizingBytes(true);
+  EXPECT_GT(ints, 0.0);
+  EXPECT_LT(plan.bytes(true, false) - ints, 0.5 * plan.factorizingBytes(true));
+  EXPECT_EQ(plan.factorizingBytes(false), 0.0);
+  later.setSinglePrecision(true);
+  const Eigen::VectorXd r = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0).array().sin();
+  const Eigen::VectorXd xt = Eigen::VectorXd::LinSpaced(nt, 0.5, 1.0);
+  Eigen::VectorXd y1, y2;
+  const Eigen::VectorXd g1 = sf.condense(r, y1), g2 = later.condense(r, y2);
+  EXPECT_EQ((g1 - g2).norm(), 0.0);
+  EXPECT_EQ((sf.expand(y1, xt) - later.expand(y2, xt)).norm(), 0.0);
+  Eigen::VectorXd yd;
+  EXPECT_GT((sd.condense(r, yd) - g1).norm(), 0.0);  // (the double factor is another)
+  EXPECT_THROW(sf.setSinglePrecision(false), std::logic_error);
+}
+
 // Factorizations in several threads at once give the factor of one at a time, bit for
 // bit: CHOLMOD's orderings call METIS, whose random-number generator is process-wide
 // state, so concurrent runs (side by side in one process) must not interleave them.

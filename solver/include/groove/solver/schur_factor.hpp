@@ -32,10 +32,14 @@ class SchurFactor {
   /// The ordering and symbolic analysis only (no values): a `like` for compute(),
   /// and the sizes a factorization will have (bytes()).
   void analyzeOnly(const Eigen::SparseMatrix<double>& A, int nb);
-  /// Bytes a numeric factorization of this pattern holds: the supernodal values
-  /// (and their single-precision copy), its integer structure, the dense S.
-  /// `schur`: with the dense S (false for a factor whose S is released).
+  /// Bytes a numeric factorization of this pattern holds: the supernodal values (in
+  /// single precision only those of the leading columns, which the solves read), its
+  /// integer structure, the dense S. `schur`: with the dense S (false for a factor
+  /// whose S is released).
   double bytes(bool single, bool schur = true) const;
+  /// Bytes a factorization holds besides while it runs: in single precision the
+  /// double values, freed once S and the float copy are made.
+  double factorizingBytes(bool single) const;
 
   const Eigen::MatrixXd& schur() const { return S_; }    ///< nt x nt
   /// Frees the dense S (for a face method that keeps it in another form).
@@ -49,6 +53,8 @@ class SchurFactor {
   /// Condense and expand with a single-precision copy of the factor (the Schur
   /// complement stays the double one). For right-hand sides that are residuals:
   /// the solves' relative error is then that of a correction, ~1e-7 cond(A_bb).
+  /// The double values are freed (a third of the memory): a factor made single
+  /// cannot go back to double.
   void setSinglePrecision(bool single);
   long factorNonZeros() const;
   int leading() const { return nb_; }
