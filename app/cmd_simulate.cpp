@@ -175,6 +175,10 @@ void SimulateCommand::declare(ParamRegistry& r) {
         "implicit: step sizes on the ladder 2^(k/rungs) (one factorization per rung)");
   r.add("integrator", "cache", &implicit_.cache,
         "implicit: factorizations kept in memory (fewer where --memory-limit needs it)");
+  r.add("integrator", "reach", &implicit_.reach,
+        "implicit: with the cache full, a stage whose step size has no factorization is solved "
+        "with the cached one at most this many rungs away (a defect correction converged to the "
+        "stage's own solution) until that has cost about a factorization (0: always factorize)");
   r.add("integrator", "face-solver", &implicit_.face_solver,
         "implicit: the contact-face method: dense (chord Newton on a dense LU), krylov (Newton "
         "with GMRES, the dense LU its preconditioner), hodlr (S and the LU in hierarchical low-rank "
@@ -471,6 +475,8 @@ void SimulateCommand::report(const RunResult& r) const {
                      {"contact_switches", is.contact_switches},
                      {"stages", is.stages}, {"solves", is.solves},
                      {"face_solver", m.face_solver}, {"krylov_iterations", is.krylov_iterations},
+                     {"reached_stages", is.reached_stages}, {"reach_iterations", is.reach_iterations},
+                     {"reach_fallbacks", is.reach_fallbacks},
                      {"seconds", {{"factor", is.t_factor}, {"lu", is.t_lu}, {"newton", is.t_newton},
                                   {"solve", is.t_solve}, {"step", is.t_step}}}};
     j["memory"] = {{"estimate_mb", m.memory.estimateMB()}, {"peak_rss_mb", m.peak_rss_mb},

@@ -49,11 +49,7 @@ double FactorCache::transientBytes() const {
 }
 
 FactorCache::Entry& FactorCache::at(int rung, double d) {
-  auto it = entries_.find(rung);
-  Entry* e = nullptr;
-  if (it != entries_.end()) {
-    e = it->second.get();
-  } else {
+  if (entries_.find(rung) == entries_.end()) {
     if (static_cast<int>(entries_.size()) >= opt_.cache) entries_.erase(victim(rung));
     const double t0 = now();
     if (!pattern_) analyze(d);
@@ -66,15 +62,21 @@ FactorCache::Entry& FactorCache::at(int rung, double d) {
     if (!faceSystemNeedsDenseSchur(opt_.face_solver)) ne->schur.releaseSchur();
     ++stats_.factorizations;
     stats_.t_factor += now() - t0;
-    e = ne.get();
     entries_[rung] = std::move(ne);
   }
+  return *find(rung);
+}
+
+FactorCache::Entry* FactorCache::find(int rung) {
+  auto it = entries_.find(rung);
+  if (it == entries_.end()) return nullptr;
+  Entry* e = it->second.get();
   e->used = ++clock_;
   if (e->contact != dofs_.key) {
     e->face->setContact(dofs_);
     e->contact = dofs_.key;
   }
-  return *e;
+  return e;
 }
 
 // The rung farthest from the one being made, the least recently used among equals.

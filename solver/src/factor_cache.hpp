@@ -34,6 +34,9 @@ class FactorCache {
   /// The factorization of A(d) for ladder rung `rung` (made if missing), its face
   /// system cut for the contact state of the FaceDofs.
   Entry& at(int rung, double d);
+  /// The rung's cached factorization (marked used, cut for the contact state), or null.
+  Entry* find(int rung);
+  bool full() const { return int(entries_.size()) >= opt_.cache; }
   /// The ordering and symbolic analysis of A (every d has the same pattern), shared
   /// by every factorization; before the first, so that its sizes are known early.
   void analyze(double d);

@@ -33,6 +33,7 @@ void ImplicitOptions::validate() const {
   require("fixed-dt", fixed_dt, nonNegative());
   require("cache", cache >= 1, "must be >= 1");
   require("rungs", rungs >= 1 && rungs <= 16, "must be in [1, 16]");
+  require("reach", reach >= 0 && reach <= 8, "must be in [0, 8]");
   require("refresh-ratio", refresh_ratio, halfOpen(0.0, 1.0));
   require("newton-tol", newton_tol, halfOpen(0.0, 1.0));
   require("memory-limit", memory_limit_mb, nonNegative());
@@ -97,11 +98,11 @@ void ImplicitIntegrator::products(const Eigen::VectorXd& x, Eigen::VectorXd& Kx,
   Cx = detail::symmetricProduct(C_, x);
 }
 
-detail::CachedFactor& ImplicitIntegrator::factor(double d) {
-  const int rung =
-      static_cast<int>(std::lround(opt_.rungs * std::log2(d / (trbdf2::d_over_h * h_ref_))));
-  return cache_->at(rung, d);
+int ImplicitIntegrator::rungOf(double d) const {
+  return static_cast<int>(std::lround(opt_.rungs * std::log2(d / (trbdf2::d_over_h * h_ref_))));
 }
+
+detail::CachedFactor& ImplicitIntegrator::factor(double d) { return cache_->at(rungOf(d), d); }
 
 double ImplicitIntegrator::quantize(double h) const {
   // Step sizes on the ladder h_ref 2^(k/rungs), so that factorizations can be reused.
@@ -110,10 +111,9 @@ double ImplicitIntegrator::quantize(double h) const {
   return h_ref_ * std::exp2(k / r);
 }
 
-bool ImplicitIntegrator::solveStage(double d, const Eigen::VectorXd& qbase,
+bool ImplicitIntegrator::solveStage(detail::CachedFactor& F, double d, const Eigen::VectorXd& qbase,
                                     const Eigen::VectorXd& vbase, const Eigen::VectorXd& Kqbase,
                                     double ts, Stage& out) {
-  detail::CachedFactor& F = factor(d);
   const auto& mask = block_.constraintMask();
   const auto& known = dofs_->known;
   const auto& bulk = dofs_->bulk;
@@ -194,7 +194,7 @@ void ImplicitIntegrator::reactions(Stage& s) const {
 }
 
 double ImplicitIntegrator::errorNorm(double h, double d, const Stage& sg, const Stage& s1) {
-  detail::CachedFactor& F = factor(d);
+  detail::CachedFactor& F = *stage_factor_;  // A(d)'s, or the one its stages reached from
   const auto& bulk = dofs_->bulk;
   const auto& face = dofs_->face;
   const auto& xface = dofs_->xface;
@@ -344,12 +344,12 @@ void ImplicitIntegrator::step() {
     sg.v = v_;
     sg.Kv = Kv_;
     sg.Cv = Cv_;
-    bool ok = solveStage(d, q_ + d * v_, v_ + d * a_, Kq_ + d * Kv_, t_ + trbdf2::gamma * h, sg);
+    bool ok = stage(d, q_ + d * v_, v_ + d * a_, Kq_ + d * Kv_, t_ + trbdf2::gamma * h, sg);
     if (ok) {
       s1.v = sg.v;
       s1.Kv = sg.Kv;
       s1.Cv = sg.Cv;
-      ok = solveStage(d, trbdf2::a * sg.q + trbdf2::b * q_, trbdf2::a * sg.v + trbdf2::b * v_,
+      ok = stage(d, trbdf2::a * sg.q + trbdf2::b * q_, trbdf2::a * sg.v + trbdf2::b * v_,
                       trbdf2::a * sg.Kq + trbdf2::b * Kq_, t_ + h, s1);
     }
     // A fixed step takes no error estimate (it would be one more solve a step, unused).

@@ -44,6 +44,17 @@ void ImplicitIntegrator::save(StateArchive& ar) const {
   ar.put("implicit.stats.stages", (long long)stats_.stages);
   ar.put("implicit.stats.solves", (long long)stats_.solves);
   ar.put("implicit.stats.krylov_iterations", (long long)stats_.krylov_iterations);
+  ar.put("implicit.stats.reached_stages", (long long)stats_.reached_stages);
+  ar.put("implicit.stats.reach_iterations", (long long)stats_.reach_iterations);
+  ar.put("implicit.stats.reach_fallbacks", (long long)stats_.reach_fallbacks);
+  std::vector<double> reached, spent;  // the reach budgets spent, so that it decides as before
+  for (const auto& [k, n] : reach_spent_)
+    if (n > 0) {
+      reached.push_back(k);
+      spent.push_back(double(n));
+    }
+  ar.put("implicit.reach.rungs", reached);
+  ar.put("implicit.reach.spent", spent);
   // The cached factorizations (which rungs, and their last use): the resumed run
   // evicts the same ones as the run that went on.
   std::vector<double> rungs, used;
@@ -90,6 +101,15 @@ void ImplicitIntegrator::load(const StateArchive& ar) {
   stats_.stages = ar.integer("implicit.stats.stages");
   stats_.solves = ar.integer("implicit.stats.solves");
   stats_.krylov_iterations = ar.integer("implicit.stats.krylov_iterations");
+  reach_spent_.clear();
+  if (ar.has("implicit.reach.rungs")) {  // (checkpoints of runs before the reach have none)
+    stats_.reached_stages = ar.integer("implicit.stats.reached_stages");
+    stats_.reach_iterations = ar.integer("implicit.stats.reach_iterations");
+    stats_.reach_fallbacks = ar.integer("implicit.stats.reach_fallbacks");
+    const auto& reached = ar.array("implicit.reach.rungs");
+    const auto& spent = ar.array("implicit.reach.spent");
+    for (std::size_t i = 0; i < reached.size() && i < spent.size(); ++i) reach_spent_[int(reached[i])] = long(spent[i]);
+  }
   dofs_->classify(gap_);
   cache_->clear();
   const auto& rungs = ar.array("implicit.cache.rungs");

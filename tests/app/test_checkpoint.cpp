@@ -65,12 +65,18 @@ void zeroWallTime(const fs::path& f) {
 
 }  // namespace
 
-TEST_F(Cli, KilledRunResumedEqualsTheRunNeverKilled) {
-  const Result ref = run(kRun + " --out ref.h5");
+// Runs `args` whole, and killed after 900 steps then resumed: the same trace.
+class KilledRun : public Cli {
+ protected:
+  void expectResumesExactly(const std::string& args);
+};
+
+void KilledRun::expectResumesExactly(const std::string& args) {
+  const Result ref = run(args + " --out ref.h5");
   ASSERT_EQ(ref.status, 0) << ref.err;
   EXPECT_FALSE(fs::exists(dir_ / "ref.h5.ckpt")) << "a finished run removes its checkpoint";
 
-  const pid_t pid = spawn(dir_, kRun + " --out run.h5");
+  const pid_t pid = spawn(dir_, args + " --out run.h5");
   ASSERT_GT(pid, 0);
   const fs::path ckpt = dir_ / "run.h5.ckpt";
   const auto t0 = std::chrono::steady_clock::now();
@@ -84,7 +90,7 @@ TEST_F(Cli, KilledRunResumedEqualsTheRunNeverKilled) {
   const long at = checkpointSteps(ckpt);
   ASSERT_GE(at, 900);
 
-  const Result resumed = run(kRun + " --resume run.h5");
+  const Result resumed = run(args + " --resume run.h5");
   ASSERT_EQ(resumed.status, 0) << resumed.err;
   EXPECT_NE(resumed.err.find("resuming"), std::string::npos) << resumed.err;
   EXPECT_FALSE(fs::exists(ckpt));
@@ -98,6 +104,12 @@ TEST_F(Cli, KilledRunResumedEqualsTheRunNeverKilled) {
     EXPECT_EQ(a, b) << d;
   }
 }
+
+TEST_F(KilledRun, ResumedEqualsTheRunNeverKilled) { expectResumesExactly(kRun); }
+
+// With the cache full the run reaches rungs from their neighbours' factorizations;
+// the checkpoint keeps what each rung has spent, so the resumed run decides alike.
+TEST_F(KilledRun, ThatReachesRungsResumesExactly) { expectResumesExactly(kRun + " --cache 3 --reach 2"); }
 
 TEST_F(Cli, SigtermWritesACheckpointAndStops) {
   const Result ref = run(kRun + " --out ref.h5");

@@ -332,3 +332,44 @@ TEST(ImplicitIntegrator, TheHodlrFaceMethodAgreesWithTheDenseOne) {
   EXPECT_EQ(peak[2], peak[1]);
   EXPECT_EQ(U[2], U[1]);
 }
+
+// A stage whose rung has no factorization (the cache is full) is solved with a
+// neighbour rung's by the accelerated defect correction, whose fixed point is the
+// stage's own solution: the first bulk slip as with every rung factorized, and each
+// reached stage in at most 8 iterations on average (a neighbour rung is a ratio 2 in
+// A's stiff part, two rungs 4). At tol 1e-4 (at 1e-3 this block's time error is 1.2e-3 of the peak,
+// and a reached step's error filter, with the neighbour's matrix, changes the step
+// sequence at that level; at 1e-4 the peaks agree to 5e-5).
+TEST(ImplicitIntegrator, AStageReachedFromANeighbourRungConvergesToItsOwnSolution) {
+  const BlockModel block = makeBlock(1.0, 0.0, 0.0, 1, 0.125);
+  const RelaxationResult relaxed = relax(block);
+  StickSlipOptions analysis;
+  analysis.v_rapid = 5 * block.loading().V;
+  SimulationOptions run;
+  run.cycles = 1;
+  run.u_max = 0.02;
+  double peak[3], U[3];
+  ImplicitStats st[3];
+  for (int k = 0; k < 3; ++k) {
+    ImplicitOptions io;
+    io.face_solver = "dense";
+    io.tol = 1e-4;
+    io.cache = k == 0 ? 48 : 3;
+    io.reach = k == 1 ? 2 : 0;
+    ImplicitIntegrator im(block, relaxed, io);
+    StickSlipAnalysis a(analysis);
+    const SimulationResult res = runStickSlip(block, im, run, a, nullptr);
+    ASSERT_EQ(a.cycles(), 1) << k << ": " << res.stop_reason;
+    peak[k] = a.events()[0].mu_peak;
+    U[k] = a.events()[0].U;
+    st[k] = im.stats();
+    EXPECT_LT(im.energies().relativeResidual(), 0.01);
+  }
+  EXPECT_EQ(st[0].reached_stages, 0);
+  EXPECT_EQ(st[2].reached_stages, 0);
+  EXPECT_GT(st[1].reached_stages, st[1].stages / 10);
+  EXPECT_LE(st[1].reach_iterations, 8 * (st[1].reached_stages + st[1].reach_fallbacks));
+  EXPECT_NEAR(peak[1], peak[0], 2e-4 * peak[0]);
+  EXPECT_NEAR(U[1], U[0], 2e-4 * U[0]);
+  EXPECT_NEAR(peak[2], peak[0], 2e-4 * peak[0]);
+}

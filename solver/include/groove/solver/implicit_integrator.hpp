@@ -19,6 +19,7 @@
 // the factorization (cached by step size) stays.
 #include <Eigen/Core>
 #include <Eigen/Dense>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -51,6 +52,11 @@ struct ImplicitOptions {
   double fixed_dt = 0;
   int cache = 48;         ///< factorizations kept (one per step size)
   int rungs = 2;          ///< step-size ladder 2^(k/rungs): rungs per doubling
+  /// With the cache full, a stage whose rung has no factorization is solved with the
+  /// cached one at most this many rungs away, by an accelerated defect correction
+  /// that converges to the stage's own solution, until its iterations have cost
+  /// about one factorization; then its rung is factorized. 0: always factorize.
+  int reach = 2;
   /// Newton stops at a full step below this x (V + max|v|); 0: tol / 1000, so that
   /// its error stays a thousandth of the local error the step controller allows.
   double newton_tol = 0;
@@ -89,6 +95,9 @@ struct ImplicitStats {
   long accepted = 0, rejected = 0, newton_iterations = 0, factorizations = 0, lu = 0;
   long contact_switches = 0, stages = 0;
   long krylov_iterations = 0;  ///< GMRES iterations of the krylov face method
+  long reached_stages = 0;     ///< stages solved with another rung's factorization
+  long reach_iterations = 0;   ///< their defect-correction iterations (each one stage solve)
+  long reach_fallbacks = 0;    ///< reaches that did not converge (the rung was factorized)
   long solves = 0;  ///< forward + back solve pairs with a cached factor (stages, error estimates)
   double t_factor = 0, t_lu = 0, t_newton = 0;  ///< wall seconds by phase (t_newton includes t_lu)
   double t_solve = 0;  ///< wall seconds in the solves
@@ -131,11 +140,22 @@ class ImplicitIntegrator : public Integrator {
     Eigen::VectorXd fz;              // normal contact force per contact node (implicit)
     Eigen::VectorXd Kq, Kv, Cv;      // K q, K v, C v: carried from stage to stage
   };
+  int rungOf(double d) const;
   /// The factorization of A(d) and its face system (made if missing).
   detail::CachedFactor& factor(double d);
-  /// out.v (with out.Kv, out.Cv) is the guess; Kqbase = K qbase.
-  bool solveStage(double d, const Eigen::VectorXd& qbase, const Eigen::VectorXd& vbase,
-                  const Eigen::VectorXd& Kqbase, double ts, Stage& out);
+  /// One stage at d: with its rung's factorization, or reached from a neighbour's
+  /// (implicit_reach.cpp). out.v (with out.Kv, out.Cv) is the guess; Kqbase = K qbase.
+  bool stage(double d, const Eigen::VectorXd& qbase, const Eigen::VectorXd& vbase,
+             const Eigen::VectorXd& Kqbase, double ts, Stage& out);
+  /// One solve of the stage equations at d (its residual, known dofs and forces)
+  /// with the factorization F: exact when F is A(d)'s, else one defect correction.
+  bool solveStage(detail::CachedFactor& F, double d, const Eigen::VectorXd& qbase,
+                  const Eigen::VectorXd& vbase, const Eigen::VectorXd& Kqbase, double ts, Stage& out);
+  enum class Reach { Converged, NewtonFailed, Stalled };
+  Reach reachStage(detail::CachedFactor& F, double d, const Eigen::VectorXd& qbase,
+                   const Eigen::VectorXd& vbase, const Eigen::VectorXd& Kqbase, double ts, Stage& out);
+  /// The cached rung nearest to `rung` within opt_.reach (below first), or null.
+  detail::CachedFactor* reachFrom(int rung);
   void products(const Eigen::VectorXd& x, Eigen::VectorXd& Kx, Eigen::VectorXd& Cx) const;
   void reactions(Stage& s) const;  // s.f_sub from s.q, s.v, s.a
   double errorNorm(double h, double d, const Stage& sg, const Stage& s1);  // s0: the members
@@ -173,6 +193,8 @@ class ImplicitIntegrator : public Integrator {
   MemoryPlan memory_;
   std::string diagnosis_;
   int worst_dof_ = -1;  // where the last rejected step was worst, for the diagnosis
+  detail::CachedFactor* stage_factor_ = nullptr;  // the last stage's (its error filter's too)
+  std::map<int, long> reach_spent_;  // per rung not cached: reach iterations since it was last factorized
 };
 
 }  // namespace groove
