@@ -299,77 +299,74 @@ TEST(ImplicitIntegrator, TheKrylovFaceMethodAgreesWithTheDenseOne) {
   EXPECT_LT(lu[1], lu[0]);
 }
 
-// The hierarchical face method (S and the chord LU in HODLR form) against the dense
-// one on a coarse cycle whose face (9 x 9 nodes) the method splits over three levels:
-// the first bulk slip's peak and U within 0.1%, and bitwise the same on 1 and 2
-// threads (each cluster's work is the same whichever thread does it).
-TEST(ImplicitIntegrator, TheHodlrFaceMethodAgreesWithTheDenseOne) {
-  const BlockModel block = makeBlock(1.0, 0.0, 0.0, 1, 0.125);
-  const RelaxationResult relaxed = relax(block);
+// The first bulk slip of the coarse block L = 1, H/8 (face 9 x 9 nodes) with the
+// integrator options io on `threads` threads.
+struct FirstSlip {
+  double peak, U;
+  ImplicitStats stats;
+  std::string face_solver;
+};
+FirstSlip firstSlipOfACoarseBlock(const ImplicitOptions& io, int threads = 1) {
+  static const BlockModel block = makeBlock(1.0, 0.0, 0.0, 1, 0.125);
+  static const RelaxationResult relaxed = relax(block);
   StickSlipOptions analysis;
   analysis.v_rapid = 5 * block.loading().V;
   SimulationOptions run;
   run.cycles = 1;
   run.u_max = 0.02;
-  double peak[3], U[3];
   const int saved = omp_get_max_threads();
-  for (int k = 0; k < 3; ++k) {
-    ImplicitOptions io;
-    io.face_solver = k == 0 ? "dense" : "hodlr";
-    omp_set_num_threads(k == 2 ? 2 : 1);
-    ImplicitIntegrator im(block, relaxed, io);
-    StickSlipAnalysis a(analysis);
-    const SimulationResult res = runStickSlip(block, im, run, a, nullptr);
-    ASSERT_EQ(a.cycles(), 1) << io.face_solver << ": " << res.stop_reason;
-    peak[k] = a.events()[0].mu_peak;
-    U[k] = a.events()[0].U;
-    EXPECT_EQ(im.faceSolver(), io.face_solver);
-    EXPECT_LT(im.energies().relativeResidual(), 0.01);
-  }
+  omp_set_num_threads(threads);
+  ImplicitIntegrator im(block, relaxed, io);
+  StickSlipAnalysis a(analysis);
+  const SimulationResult res = runStickSlip(block, im, run, a, nullptr);
   omp_set_num_threads(saved);
-  EXPECT_NEAR(peak[1], peak[0], 1e-3 * peak[0]);
-  EXPECT_NEAR(U[1], U[0], 1e-3 * U[0]);
-  EXPECT_EQ(peak[2], peak[1]);
-  EXPECT_EQ(U[2], U[1]);
+  EXPECT_EQ(a.cycles(), 1) << io.face_solver << ": " << res.stop_reason;
+  EXPECT_LT(im.energies().relativeResidual(), 0.01);
+  if (a.cycles() < 1) return {NAN, NAN, im.stats(), im.faceSolver()};
+  return {a.events()[0].mu_peak, a.events()[0].U, im.stats(), im.faceSolver()};
+}
+
+// The hierarchical face method (S and the chord LU in HODLR form) against the dense
+// one on a coarse cycle whose face the method splits over three levels: the first
+// bulk slip's peak and U within 0.1%, and bitwise the same on 1 and 2 threads (each
+// cluster's work is the same whichever thread does it).
+TEST(ImplicitIntegrator, TheHodlrFaceMethodAgreesWithTheDenseOne) {
+  ImplicitOptions dense, hodlr;
+  dense.face_solver = "dense";
+  hodlr.face_solver = "hodlr";
+  const FirstSlip d = firstSlipOfACoarseBlock(dense), h1 = firstSlipOfACoarseBlock(hodlr),
+                  h2 = firstSlipOfACoarseBlock(hodlr, 2);
+  EXPECT_EQ(d.face_solver, "dense");
+  EXPECT_EQ(h1.face_solver, "hodlr");
+  EXPECT_NEAR(h1.peak, d.peak, 1e-3 * d.peak);
+  EXPECT_NEAR(h1.U, d.U, 1e-3 * d.U);
+  EXPECT_EQ(h2.peak, h1.peak);
+  EXPECT_EQ(h2.U, h1.U);
 }
 
 // A stage whose rung has no factorization (the cache is full) is solved with a
 // neighbour rung's by the accelerated defect correction, whose fixed point is the
 // stage's own solution: the first bulk slip as with every rung factorized, and each
 // reached stage in at most 8 iterations on average (a neighbour rung is a ratio 2 in
-// A's stiff part, two rungs 4). At tol 1e-4 (at 1e-3 this block's time error is 1.2e-3 of the peak,
-// and a reached step's error filter, with the neighbour's matrix, changes the step
-// sequence at that level; at 1e-4 the peaks agree to 5e-5).
+// A's stiff part, two rungs 4). At tol 1e-4: at 1e-3 this block's time error is 1.2e-3
+// of the peak, and a reached step's error filter, with the neighbour's matrix, changes
+// the step sequence at that level; at 1e-4 the peaks agree to 5e-5.
 TEST(ImplicitIntegrator, AStageReachedFromANeighbourRungConvergesToItsOwnSolution) {
-  const BlockModel block = makeBlock(1.0, 0.0, 0.0, 1, 0.125);
-  const RelaxationResult relaxed = relax(block);
-  StickSlipOptions analysis;
-  analysis.v_rapid = 5 * block.loading().V;
-  SimulationOptions run;
-  run.cycles = 1;
-  run.u_max = 0.02;
-  double peak[3], U[3];
-  ImplicitStats st[3];
-  for (int k = 0; k < 3; ++k) {
-    ImplicitOptions io;
-    io.face_solver = "dense";
-    io.tol = 1e-4;
-    io.cache = k == 0 ? 48 : 3;
-    io.reach = k == 1 ? 2 : 0;
-    ImplicitIntegrator im(block, relaxed, io);
-    StickSlipAnalysis a(analysis);
-    const SimulationResult res = runStickSlip(block, im, run, a, nullptr);
-    ASSERT_EQ(a.cycles(), 1) << k << ": " << res.stop_reason;
-    peak[k] = a.events()[0].mu_peak;
-    U[k] = a.events()[0].U;
-    st[k] = im.stats();
-    EXPECT_LT(im.energies().relativeResidual(), 0.01);
+  ImplicitOptions every, reached, cut;
+  for (ImplicitOptions* io : {&every, &reached, &cut}) {
+    io->face_solver = "dense";
+    io->tol = 1e-4;
   }
-  EXPECT_EQ(st[0].reached_stages, 0);
-  EXPECT_EQ(st[2].reached_stages, 0);
-  EXPECT_GT(st[1].reached_stages, st[1].stages / 10);
-  EXPECT_LE(st[1].reach_iterations, 8 * (st[1].reached_stages + st[1].reach_fallbacks));
-  EXPECT_NEAR(peak[1], peak[0], 2e-4 * peak[0]);
-  EXPECT_NEAR(U[1], U[0], 2e-4 * U[0]);
-  EXPECT_NEAR(peak[2], peak[0], 2e-4 * peak[0]);
+  reached.cache = cut.cache = 3;
+  reached.reach = 2;
+  cut.reach = 0;
+  const FirstSlip e = firstSlipOfACoarseBlock(every), r = firstSlipOfACoarseBlock(reached),
+                  c = firstSlipOfACoarseBlock(cut);
+  EXPECT_EQ(e.stats.reached_stages, 0);
+  EXPECT_EQ(c.stats.reached_stages, 0);
+  EXPECT_GT(r.stats.reached_stages, r.stats.stages / 10);
+  EXPECT_LE(r.stats.reach_iterations, 8 * (r.stats.reached_stages + r.stats.reach_fallbacks));
+  EXPECT_NEAR(r.peak, e.peak, 2e-4 * e.peak);
+  EXPECT_NEAR(r.U, e.U, 2e-4 * e.U);
+  EXPECT_NEAR(c.peak, e.peak, 2e-4 * e.peak);
 }

@@ -1,0 +1,226 @@
+#!/usr/bin/env python3
+"""The convergence study's analysis: per case and face resolution H/N every cycle's
+peak, the first slip's peak, mu_M with its spread over the cycles, S_c, the period;
+per quantity the observed order from the three finest meshes and the extrapolated
+value with its error bar (Richardson where the three values are monotone and give an
+order in [0.5, 6], otherwise the spread of the three, saying which).
+
+  analyse.py --out OUT [--into DIR] N1 N2 ...
+reads OUT/convergence_hN (and OUT/convergence_hNmax_tol4), writes
+OUT/convergence/summary.json, table.md and convergence.png, and copies the first two
+into DIR (the committed record) when given.
+"""
+import argparse
+import json
+import math
+import os
+import shutil
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "paper"))
+import paperlib as pl  # noqa: E402
+
+
+def case_key(run):
+    p = run.p
+    phi = float(p["phi"])
+    return (phi, float(p.get("depth", 0.0)) if phi > 0 else 0.0, int(p.get("nx", 1)) if phi > 0 else 1,
+            float(p["pext"]), float(p["L"]))
+
+
+def run_record(run, n):
+    """One run's row: the per-cycle peaks and the statistics of mu_M over the cycles."""
+    peaks = [float(x) for x in np.atleast_1d(run.events.get("mu_peak", []))]
+    onsets = [float(x) for x in np.atleast_1d(run.events.get("U", []))]
+    L = run.num("L")
+    later = peaks[1:] if len(peaks) > 1 else peaks  # the first slip starts from the relaxed state
+    period = float(np.mean(np.diff(onsets[1:]))) / L if len(onsets) >= 3 else None
+    s = run.summary
+    return dict(
+        N=n, dx=1.0 / n, mesh="z-graded", tol=float(run.p["tol"]),
+        mu_M=float(s["mu_M"]) if "mu_M" in s and np.isfinite(float(s["mu_M"])) else None,
+        mu_M_mean=float(np.mean(later)) if later else None,
+        mu_M_spread=float(np.max(later) - np.min(later)) if later else None,
+        mu_first=peaks[0] if peaks else None,
+        peaks=peaks,
+        S_c=float(s["S_c"]) if "S_c" in s and np.isfinite(float(s["S_c"])) else None,
+        periodic=bool(int(s.get("periodic", 0))),
+        cycles=len(peaks),
+        period_U_over_L=period,
+        wall_s=float(s["wall_s"]) if "wall_s" in s else None,
+        nodes=len(run.nodes) if run.nodes is not None else None,
+        steps=int(s["steps"]) if "steps" in s else None,
+    )
+
+
+def observed_order(h, f):
+    """Order p from three values f at mesh sizes h (coarse to fine), solving
+    (f1 - f2) / (f2 - f3) = (h1^p - h2^p) / (h2^p - h3^p); None if not monotone."""
+    d1, d2 = f[0] - f[1], f[1] - f[2]
+    if d1 == 0 or d2 == 0 or (d1 > 0) != (d2 > 0):
+        return None
+    ratio = d1 / d2
+
+    def g(p):
+        return (h[0] ** p - h[1] ** p) / (h[1] ** p - h[2] ** p) - ratio
+
+    lo, hi = 0.05, 12.0
+    if g(lo) * g(hi) > 0:
+        return None
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if g(lo) * g(mid) <= 0:
+            hi = mid
+        else:
+            lo = mid
+    return 0.5 * (lo + hi)
+
+
+def extrapolate(h, f):
+    """The extrapolated value of the three finest (h, f), its error bar, order, method."""
+    if len(f) < 3 or any(x is None for x in f[-3:]):
+        vals = [x for x in f if x is not None]
+        if len(vals) >= 2:
+            return dict(value=vals[-1], error=abs(vals[-1] - vals[-2]), order=None,
+                        method="difference of the two finest (fewer than three meshes)")
+        return dict(value=vals[-1] if vals else None, error=None, order=None, method="one mesh")
+    h3, f3 = h[-3:], f[-3:]
+    p = observed_order(h3, f3)
+    if p is not None and 0.5 <= p <= 6.0:
+        ext = f3[2] + (f3[2] - f3[1]) / ((h3[1] / h3[2]) ** p - 1.0)
+        # The bar: the Richardson correction itself, at least the last difference's
+        # share that a 0.5-order error of it would leave (a safety factor 1.25 on both).
+        return dict(value=ext, error=1.25 * abs(ext - f3[2]), order=p, method="richardson")
+    # Not monotone (or an implausible order): the finest value, and the spread of the
+    # three finest as its bar.
+    return dict(value=f3[2], error=max(f3) - min(f3), order=p,
+                method="spread of the three finest (not monotone)" if p is None
+                else "spread of the three finest (order %.2f out of [0.5, 6])" % p)
+
+
+def load(out, levels):
+    cases = {}
+    for n in levels:
+        d = os.path.join(out, "convergence_h%d" % n)
+        if not os.path.isdir(d):
+            continue
+        for run in pl.runs(d):
+            cases.setdefault(case_key(run), []).append(run_record(run, n))
+    tol4 = {}
+    d = os.path.join(out, "convergence_h%d_tol4" % levels[-1])
+    if os.path.isdir(d):
+        for run in pl.runs(d):
+            tol4[case_key(run)] = run_record(run, levels[-1])
+    return cases, tol4
+
+
+def summarise(cases, tol4):
+    out = []
+    for key in sorted(cases):
+        phi, depth, nx, pext, L = key
+        runs = sorted(cases[key], key=lambda r: r["N"])
+        h = [r["dx"] for r in runs]
+        ext = {q: extrapolate(h, [r[q] for r in runs]) for q in ("mu_M", "mu_M_mean", "mu_first", "S_c")}
+        c = dict(phi=phi, depth=depth, nx=nx, pext=pext, L=L, runs=runs,
+                 extrapolated=dict(mu_M=ext["mu_M"]["value"], mu_M_error=ext["mu_M"]["error"],
+                                   order=ext["mu_M"]["order"], method=ext["mu_M"]["method"]),
+                 extrapolated_all=ext)
+        if key in tol4:
+            t = tol4[key]
+            fine = runs[-1]
+            c["time_error"] = dict(N=t["N"], tol=t["tol"], mu_M=t["mu_M"],
+                                   mu_M_difference=(t["mu_M"] - fine["mu_M"]) if t["mu_M"] and fine["mu_M"]
+                                   else None)
+        out.append(c)
+    return out
+
+
+def fmt(x, digits=4):
+    return "-" if x is None else ("%.*f" % (digits, x))
+
+
+def table(cases):
+    lines = []
+    for c in cases:
+        name = "flat" if c["phi"] == 0 else "phi = d = %g, n_x = %d" % (c["phi"], c["nx"])
+        lines.append("### %s, P_ext = %g, L = %g\n" % (name, c["pext"], c["L"]))
+        lines.append("| face dx | nodes | mu_M | mean (spread) over cycles 2+ | first peak | S_c | "
+                     "period U/L | cycles | periodic | wall s |")
+        lines.append("|---|---|---|---|---|---|---|---|---|---|")
+        for r in c["runs"]:
+            lines.append("| H/%d | %s | %s | %s (%s) | %s | %s | %s | %d | %s | %s |" % (
+                r["N"], r["nodes"] or "-", fmt(r["mu_M"]), fmt(r["mu_M_mean"]), fmt(r["mu_M_spread"]),
+                fmt(r["mu_first"]), fmt(r["S_c"], 3), fmt(r["period_U_over_L"], 5), r["cycles"],
+                "yes" if r["periodic"] else "no", fmt(r["wall_s"], 0)))
+        e = c["extrapolated_all"]
+        lines.append("")
+        for q, label in (("mu_M", "mu_M"), ("mu_M_mean", "mean of the peaks"),
+                         ("mu_first", "first peak"), ("S_c", "S_c")):
+            x = e[q]
+            lines.append("* %s extrapolated: %s +- %s (order %s; %s)" % (
+                label, fmt(x["value"]), fmt(x["error"]), fmt(x["order"], 2), x["method"]))
+        if "time_error" in c:
+            t = c["time_error"]
+            lines.append("* time error at H/%d: mu_M at tol %g is %s (%s from tol 1e-3)" % (
+                t["N"], t["tol"], fmt(t["mu_M"]), fmt(t["mu_M_difference"], 5)))
+        lines.append("")
+    return "\n".join(lines)
+
+
+def plot(cases, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for c in cases:
+        name = "flat" if c["phi"] == 0 else "phi=d=%g nx=%d" % (c["phi"], c["nx"])
+        rs = [r for r in c["runs"] if r["mu_M"] is not None]
+        if not rs:
+            continue
+        h = [r["dx"] for r in rs]
+        line, = ax.plot(h, [r["mu_M"] for r in rs], "o-", label="%s, P=%g" % (name, c["pext"]))
+        lo = [r["mu_M_mean"] - 0.5 * r["mu_M_spread"] for r in rs if r["mu_M_mean"] is not None]
+        hi = [r["mu_M_mean"] + 0.5 * r["mu_M_spread"] for r in rs if r["mu_M_mean"] is not None]
+        if len(lo) == len(h):
+            ax.fill_between(h, lo, hi, color=line.get_color(), alpha=0.15)
+        e = c["extrapolated"]
+        if e["mu_M"] is not None and e["mu_M_error"] is not None:
+            ax.errorbar([0.0], [e["mu_M"]], yerr=[e["mu_M_error"]], fmt="s", color=line.get_color(), capsize=3)
+    ax.set_xlabel("face cell dx / H (0: extrapolated)")
+    ax.set_ylabel("mu_M (band: spread of the peaks over cycles 2+)")
+    ax.set_xlim(left=-0.005)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--into")
+    ap.add_argument("levels", nargs="+", type=int)
+    a = ap.parse_args()
+    levels = sorted(a.levels)
+    cases, tol4 = load(a.out, levels)
+    if not cases:
+        sys.exit("convergence: no runs under %s" % a.out)
+    summary = dict(about="mu_M against face cell size on the z-graded family (studies/convergence/run.sh)",
+                   levels=levels, cases=summarise(cases, tol4))
+    d = os.path.join(a.out, "convergence")
+    os.makedirs(d, exist_ok=True)
+    with open(os.path.join(d, "summary.json"), "w") as f:
+        json.dump(summary, f, indent=1)
+    with open(os.path.join(d, "table.md"), "w") as f:
+        f.write(table(summary["cases"]))
+    plot(summary["cases"], os.path.join(d, "convergence.png"))
+    if a.into:
+        for name in ("summary.json", "table.md", "convergence.png"):
+            shutil.copy(os.path.join(d, name), os.path.join(a.into, name))
+    print(table(summary["cases"]))
+
+
+if __name__ == "__main__":
+    main()

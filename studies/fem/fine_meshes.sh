@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# Fine meshes on this machine: the flat block's z-graded family (--uniform-y, grading
+# 1.2 up to H/4), half model, P_ext = 0.003, through the relaxation and the first
+# CYCLES bulk slips. Parts (PARTS, default "plans reach h24"):
+#   plans   the memory plan of H/24, H/32, H/48 with both face methods (the run is
+#           refused by --memory-limit 1 after its mesh and relaxation, and prints it)
+#   reach   z-graded H/16, 1,500 steps, --cache 8, dense: every rung factorized
+#           (--reach 0) against reached from a neighbour (--reach 2), side by side
+#   h24     z-graded H/24, dense against hodlr, side by side, 9,000 MB each
+#   h32     z-graded H/32, hodlr, 2 threads, 12,000 MB
+#   h48     z-graded H/48 (the paper's face), hodlr, 2 threads, 20,000 MB
+# Every run checkpoints; the script started again skips finished runs and resumes the
+# others from their checkpoints. Writes OUT/*.json and OUT/summary.md.
+#   studies/fem/fine_meshes.sh [OUT]     (default studies/fem/measured/fine-meshes-VERSION)
+set -euo pipefail
+ROOT="$(cd "$(dirname "$0")/../.." && pwd)"
+GROOVE="${GROOVE:-$ROOT/build/app/groove}"
+PARTS="${PARTS:-plans reach h24}"
+CYCLES="${CYCLES:-2}"
+version="$("$GROOVE" --version | awk '{print $2}')"
+OUT="${1:-$ROOT/studies/fem/measured/fine-meshes-$version}"
+mkdir -p "$OUT"
+MESH=(--phi 0 --uniform-y --grading 1.2 --dx-max 0.25)
+dx() { python3 -c "print(repr(1.0 / $1))"; }
+
+# run NAME THREADS ARGS...: one simulate into OUT/NAME.{h5,json}, resumed if it was cut
+run() {
+  local name="$1" threads="$2"
+  shift 2
+  [ -s "$OUT/$name.json" ] && { echo "$name: done" >&2; return 0; }
+  local resume=()
+  [ -f "$OUT/$name.h5.ckpt" ] && resume=(--resume "$OUT/$name.h5")
+  echo "$name ..." >&2
+  OMP_NUM_THREADS="$threads" /usr/bin/time -v "$GROOVE" simulate "$@" "${resume[@]}" \
+    --checkpoint-every 300 --out "$OUT/$name.h5" --json > "$OUT/$name.json.part" 2> "$OUT/$name.log"
+  mv "$OUT/$name.json.part" "$OUT/$name.json"
+}
+
+for part in $PARTS; do
+  case "$part" in
+    plans)
+      for n in 24 32 48; do
+        for m in dense hodlr; do
+          f="$OUT/plan_h${n}_$m.txt"
+          [ -s "$f" ] && continue
+          OMP_NUM_THREADS=1 /usr/bin/time -v "$GROOVE" simulate "${MESH[@]}" --dx "$(dx $n)" --face-solver $m \
+            --memory-limit 1 --out "$OUT/plan.h5" > /dev/null 2> "$f" || true
+        done
+      done ;;
+    reach)
+      for r in 0 2; do
+        run "h16_cache8_reach$r" 1 "${MESH[@]}" --dx "$(dx 16)" --cycles "$CYCLES" --max-steps 1500 \
+          --cache 8 --reach $r --face-solver dense &
+      done
+      wait ;;
+    h24)
+      for m in dense hodlr; do
+        run "h24_$m" 1 "${MESH[@]}" --dx "$(dx 24)" --cycles "$CYCLES" --memory-limit 9000 --face-solver $m &
+      done
+      wait ;;
+    h32) run h32_hodlr 2 "${MESH[@]}" --dx "$(dx 32)" --cycles "$CYCLES" --memory-limit 12000 --face-solver hodlr ;;
+    h48) run h48_hodlr 2 "${MESH[@]}" --dx "$(dx 48)" --cycles 3 --memory-limit 20000 --face-solver hodlr ;;
+    *) echo "fine_meshes: unknown part '$part' (plans reach h24 h32 h48)" >&2; exit 2 ;;
+  esac
+done
+rm -f "$OUT/plan.h5"
+python3 "$ROOT/studies/fem/fine_meshes_table.py" "$OUT" | tee "$OUT/summary.md"

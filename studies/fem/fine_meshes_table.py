@@ -1,0 +1,63 @@
+#!/usr/bin/env python3
+"""The tables of studies/fem/fine_meshes.sh: memory plans and runs (markdown on stdout).
+  fine_meshes_table.py OUT"""
+import glob
+import json
+import os
+import re
+import sys
+
+
+def plans(out):
+    rows = []
+    for f in sorted(glob.glob(os.path.join(out, "plan_h*_*.txt"))):
+        n, method = re.match(r"plan_h(\d+)_(\w+)\.txt", os.path.basename(f)).groups()
+        text = open(f).read()
+        m = re.search(r"(\d+) MB for the mesh and model, (\d+) MB for each of at least \d+ cached "
+                      r"factorizations, (\d+) MB while one is made\).*?; (\d+) MB with its cache of (\d+)", text, re.S)
+        wall = re.search(r"Elapsed \(wall clock\) time \(h:mm:ss or m:ss\): (\S+)", text)
+        rss = re.search(r"Maximum resident set size \(kbytes\): (\d+)", text)
+        if m:
+            base, factor, transient, full, cache = m.groups()
+            rows.append((int(n), method, base, factor, transient, full, cache,
+                         wall.group(1) if wall else "-", "%.0f" % (int(rss.group(1)) / 1024) if rss else "-"))
+    if not rows:
+        return ""
+    lines = ["| mesh | face method | model MB | per cached factorization MB | while one is made MB | "
+             "with a cache of 48 MB | mesh + relaxation wall | its peak MB |", "|---|---|---|---|---|---|---|---|"]
+    for r in sorted(rows):
+        lines.append("| `H/%d` | %s | %s | %s | %s | %s | %s | %s |" % (r[0], r[1], r[2], r[3], r[4], r[5], r[7], r[8]))
+    return "\n".join(lines)
+
+
+def runs(out):
+    lines = ["| run | threads | cache | steps | bulk slips, peaks | factorizations (s) | reached stages "
+             "(passes) | face Newton s | wall s | peak MB (plan) |", "|---|---|---|---|---|---|---|---|---|---|"]
+    any_run = False
+    for f in sorted(glob.glob(os.path.join(out, "*.json"))):
+        try:
+            j = json.load(open(f))
+        except ValueError:
+            continue
+        if "implicit" not in j:
+            continue
+        any_run = True
+        i, mem = j["implicit"], j["memory"]
+        peaks = ", ".join("%.4f" % e["mu_peak"] for e in j.get("events", []))
+        lines.append("| %s (%s) | %s | %s | %s | %d: %s | %d (%.0f) | %d (%d) | %.0f | %.0f | %.0f (%.0f) |" % (
+            os.path.basename(f)[:-5], i["face_solver"], j["threads"]["openmp"], mem["cache"], j["steps"],
+            len(j.get("events", [])), peaks or "-", i["factorizations"], i["seconds"]["factor"],
+            i.get("reached_stages", 0), i.get("reach_iterations", 0), i["seconds"]["newton"], j["wall_s"],
+            mem["peak_rss_mb"], mem["estimate_mb"]))
+    return "\n".join(lines) if any_run else ""
+
+
+def main():
+    out = sys.argv[1]
+    for title, table in (("Memory plans", plans(out)), ("Runs", runs(out))):
+        if table:
+            print("### %s\n\n%s\n" % (title, table))
+
+
+if __name__ == "__main__":
+    main()
