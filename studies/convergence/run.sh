@@ -2,9 +2,9 @@
 # Mesh convergence of mu_M on the z-graded family (face cells dx in x and y, cells
 # growing only in z away from the face): the flat block at P_ext = 0.003 and 0.006 and
 # the grooved block phi = d = 0.5 (n_x = 1 and 3) at 0.003, each run to periodic
-# stick-slip or CYCLES bulk slips, at face cells H/N for N in LEVELS; the finest
-# level also at tol / 4 (the time error). analyse.py then writes summary.json, the
-# table and the plot.
+# stick-slip or CYCLES bulk slips, at face cells H/N for N in LEVELS; the flat block
+# at 0.003 also at tol / 4 on the finest level (the time error). analyse.py then
+# writes summary.json, the table and the plot.
 #   studies/convergence/run.sh
 #   LEVELS   face resolutions N of dx = H/N (default "12 16 24 32 48")
 #   FLAT48   the levels above 32 are run for the flat block at 0.003 only (default 1)
@@ -18,9 +18,10 @@ FLAT48="${FLAT48:-1}"
 if [ "$QUICK" = 1 ]; then LEVELS="4 6 8"; fi
 finest="${LEVELS##* }"
 
-case_tables() {  # N: the [[case]] tables of level N
+case_tables() {  # N [first]: the [[case]] tables of level N (first: only the first)
   local n="$1"
   printf '[[case]]\nlabel = "flat"\nphi = 0.0\npext = 0.003\n'
+  [ "${2:-}" = first ] && return 0
   if [ "$n" -le 32 ] || [ "$FLAT48" != 1 ]; then
     printf '[[case]]\nlabel = "flat"\nphi = 0.0\npext = 0.006\n'
     printf '[[case]]\nlabel = "grooved"\nphi = 0.5\ndepth = 0.5\nnx = 1\npext = 0.003\n'
@@ -29,8 +30,8 @@ case_tables() {  # N: the [[case]] tables of level N
   fi
 }
 
-level() {  # N [TOML lines]: the sweep of face cells H/N
-  local n="$1" extra="${2:-}"
+level() {  # N [TOML lines [first]]: the sweep of face cells H/N
+  local n="$1" extra="${2:-}" which="${3:-}"
   local dx
   dx=$("$PY" -c "print(repr(1.0 / $n))")
   cat <<TOML
@@ -45,9 +46,9 @@ grading = $GRADING
 dx-max = $DX_MAX
 TOML
   if [ -n "$extra" ]; then printf "%b\n" "$extra"; fi
-  case_tables "$n"
+  case_tables "$n" "$which"
 }
 
 for n in $LEVELS; do level "$n" | sweep "convergence_h$n"; done
-level "$finest" 'tol = 0.00025' | sweep "convergence_h${finest}_tol4"
+level "$finest" 'tol = 0.00025' first | sweep "convergence_h${finest}_tol4"
 "$PY" "$HERE/analyse.py" --out "$OUT" --into "$HERE" $LEVELS
