@@ -10,7 +10,8 @@
 #   h32     z-graded H/32, hodlr, 2 threads, 12,000 MB
 #   h48     z-graded H/48 (the paper's face), hodlr, 2 threads, 20,000 MB
 # Every run checkpoints; the script started again skips finished runs and resumes the
-# others from their checkpoints. Writes OUT/*.json and OUT/summary.md.
+# others from their checkpoints. Writes OUT/*.json (and the run files in OUT/runs/,
+# which the measured record leaves out) and OUT/summary.md.
 #   studies/fem/fine_meshes.sh [OUT]     (default studies/fem/measured/fine-meshes-VERSION)
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -29,22 +30,24 @@ run() {
   shift 2
   [ -s "$OUT/$name.json" ] && { echo "$name: done" >&2; return 0; }
   local resume=()
-  [ -f "$OUT/$name.h5.ckpt" ] && resume=(--resume "$OUT/$name.h5")
+  mkdir -p "$OUT/runs"
+  [ -f "$OUT/runs/$name.h5.ckpt" ] && resume=(--resume "$OUT/runs/$name.h5")
   echo "$name ..." >&2
   OMP_NUM_THREADS="$threads" /usr/bin/time -v "$GROOVE" simulate "$@" "${resume[@]}" \
-    --checkpoint-every 300 --out "$OUT/$name.h5" --json > "$OUT/$name.json.part" 2> "$OUT/$name.log"
+    --checkpoint-every 300 --out "$OUT/runs/$name.h5" --json > "$OUT/$name.json.part" 2> "$OUT/$name.log"
   mv "$OUT/$name.json.part" "$OUT/$name.json"
 }
 
 for part in $PARTS; do
   case "$part" in
     plans)
+      mkdir -p "$OUT/runs"
       for n in 24 32 48; do
         for m in dense hodlr; do
           f="$OUT/plan_h${n}_$m.txt"
           [ -s "$f" ] && continue
           OMP_NUM_THREADS=1 /usr/bin/time -v "$GROOVE" simulate "${MESH[@]}" --dx "$(dx $n)" --face-solver $m \
-            --memory-limit 1 --out "$OUT/plan.h5" > /dev/null 2> "$f" || true
+            --memory-limit 1 --out "$OUT/runs/plan.h5" > /dev/null 2> "$f" || true
         done
       done ;;
     reach)
@@ -63,5 +66,5 @@ for part in $PARTS; do
     *) echo "fine_meshes: unknown part '$part' (plans reach h24 h32 h48)" >&2; exit 2 ;;
   esac
 done
-rm -f "$OUT/plan.h5"
+rm -f "$OUT/runs/plan.h5"
 python3 "$ROOT/studies/fem/fine_meshes_table.py" "$OUT" | tee "$OUT/summary.md"
