@@ -93,7 +93,8 @@ struct MemoryPlan {
 
 struct ImplicitStats {
   long accepted = 0, rejected = 0, newton_iterations = 0, factorizations = 0, lu = 0;
-  long contact_switches = 0, stages = 0;
+  long contact_switches = 0;
+  long stages = 0;  ///< face Newton solves (each pass of a reached stage counts)
   long krylov_iterations = 0;  ///< GMRES iterations of the krylov face method
   long reached_stages = 0;     ///< stages solved with another rung's factorization
   long reach_iterations = 0;   ///< their defect-correction iterations (each one stage solve)
