@@ -29,7 +29,7 @@ namespace {
 // Reach iterations a rung may spend between factorizations, about the cost of one:
 // each is a stage solve (a forward and a back solve and the face Newton, warm after
 // the first). Measured on one core: z-graded H/16 a factorization 0.9 s, a stage
-// 0.016 s; H/24 5.5 s and 0.2 s (its face Newton dense).
+// 0.016 s; H/24 6.0 s and 0.2 s (its face Newton dense).
 constexpr long kReachBudget = 30;
 constexpr int kAndersonDepth = 6;
 }  // namespace
@@ -46,13 +46,11 @@ bool ImplicitIntegrator::stage(double d, const Eigen::VectorXd& qbase, const Eig
                                const Eigen::VectorXd& Kqbase, double ts, Stage& out) {
   const int rung = rungOf(d);
   detail::CachedFactor* F = cache_->find(rung);
-  if (!F && opt_.reach > 0 && cache_->full() && reach_spent_[rung] < kReachBudget) {
+  if (!F && opt_.reach > 0 && cache_->full() && reachSpent(rung) < kReachBudget) {
     if (detail::CachedFactor* R = reachFrom(rung)) {
-      const Stage guess = out;
       stage_factor_ = R;
-      if (reachStage(*R, d, qbase, vbase, Kqbase, ts, out) == Reach::Converged) return true;
+      if (reachStage(*R, rung, d, qbase, vbase, Kqbase, ts, out) == Reach::Converged) return true;
       ++stats_.reach_fallbacks;
-      out = guess;
     }
   }
   if (!F) {
@@ -63,32 +61,39 @@ bool ImplicitIntegrator::stage(double d, const Eigen::VectorXd& qbase, const Eig
   return solveStage(*F, d, qbase, vbase, Kqbase, ts, out);
 }
 
-ImplicitIntegrator::Reach ImplicitIntegrator::reachStage(detail::CachedFactor& F, double d,
+long ImplicitIntegrator::reachSpent(int rung) const {
+  const auto it = reach_spent_.find(rung);
+  return it == reach_spent_.end() ? 0 : it->second;
+}
+
+// out is the guess and, only if the reach converges, the stage.
+ImplicitIntegrator::Reach ImplicitIntegrator::reachStage(detail::CachedFactor& F, int rung, double d,
                                                          const Eigen::VectorXd& qbase,
                                                          const Eigen::VectorXd& vbase,
                                                          const Eigen::VectorXd& Kqbase, double ts,
                                                          Stage& out) {
-  long& spent = reach_spent_[rungOf(d)];
+  long& spent = reach_spent_[rung];
   detail::AndersonMixing mix(kAndersonDepth);
   const double V = block_.loading().V;
+  Stage x = out;  // the iterate (v with its products)
   while (spent < kReachBudget) {
-    Stage g = out;
+    Stage g = x;
     ++spent;
     ++stats_.reach_iterations;
     // (A face Newton that fails on an iterate is no verdict on the stage: the
     // caller then factorizes and solves it exactly.)
     if (!solveStage(F, d, qbase, vbase, Kqbase, ts, g)) return Reach::Stalled;
     // Converged at a correction the face Newton's own tolerance would accept.
-    const double change = (g.v - out.v).lpNorm<Eigen::Infinity>();
+    const double change = (g.v - x.v).lpNorm<Eigen::Infinity>();
     if (change <= opt_.newton_tol * (V + g.v.lpNorm<Eigen::Infinity>())) {
       out = std::move(g);
       ++stats_.reached_stages;
       return Reach::Converged;
     }
-    Eigen::VectorXd next = mix.next(out.v, g.v);
-    out = std::move(g);
-    out.v = std::move(next);
-    products(out.v, out.Kv, out.Cv);
+    Eigen::VectorXd next = mix.next(x.v, g.v);
+    x = std::move(g);
+    x.v = std::move(next);
+    products(x.v, x.Kv, x.Cv);
   }
   return Reach::Stalled;
 }

@@ -186,8 +186,8 @@ def plot(cases, path):
         if len(lo) == len(h):
             ax.fill_between(h, lo, hi, color=line.get_color(), alpha=0.15)
         e = c["extrapolated"]
-        if e["mu_M"] is not None and e["mu_M_error"] is not None and e["order"] is not None or \
-                e["method"].startswith("spread"):  # (three meshes; not a two-mesh difference)
+        three_meshes = e["method"] == "richardson" or e["method"].startswith("spread")
+        if three_meshes:
             ax.errorbar([0.0], [e["mu_M"]], yerr=[e["mu_M_error"]], fmt="s", color=line.get_color(), capsize=3)
     ax.set_xlabel("face cell dx / H (0: extrapolated)")
     ax.set_ylabel("mu_M (band: spread of the peaks over cycles 2+)")

@@ -153,8 +153,9 @@ class ImplicitIntegrator : public Integrator {
   bool solveStage(detail::CachedFactor& F, double d, const Eigen::VectorXd& qbase,
                   const Eigen::VectorXd& vbase, const Eigen::VectorXd& Kqbase, double ts, Stage& out);
   enum class Reach { Converged, NewtonFailed, Stalled };
-  Reach reachStage(detail::CachedFactor& F, double d, const Eigen::VectorXd& qbase,
+  Reach reachStage(detail::CachedFactor& F, int rung, double d, const Eigen::VectorXd& qbase,
                    const Eigen::VectorXd& vbase, const Eigen::VectorXd& Kqbase, double ts, Stage& out);
+  long reachSpent(int rung) const;  // passes since the rung was last factorized
   /// The cached rung nearest to `rung` within opt_.reach (below first), or null.
   detail::CachedFactor* reachFrom(int rung);
   void products(const Eigen::VectorXd& x, Eigen::VectorXd& Kx, Eigen::VectorXd& Cx) const;
