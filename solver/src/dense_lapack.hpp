@@ -70,24 +70,33 @@ struct FlushDenormals {
 struct FlushDenormals {};  // elsewhere only slower, not different in what it converges to
 #endif
 
+// A worker thread in its caller's floating-point mode for its lifetime: MXCSR,
+// FTZ/DAZ included, is per thread, and a worker without the caller's flush mode
+// would round otherwise. `csr` is the caller's callerMode().
+#if defined(__SSE__)
+inline unsigned callerMode() { return _mm_getcsr(); }
+struct CallerMode {
+  unsigned saved = _mm_getcsr();
+  explicit CallerMode(unsigned csr) { _mm_setcsr(csr); }
+  ~CallerMode() { _mm_setcsr(saved); }
+};
+#else
+inline unsigned callerMode() { return 0; }
+struct CallerMode {
+  explicit CallerMode(unsigned) {}
+};
+#endif
+
 // Runs a() and b() side by side (OpenMP sections; one after the other on one
-// thread), each in the caller's floating-point mode: MXCSR, FTZ/DAZ included, is
-// per thread, and a worker without the caller's flush mode would round otherwise.
-// The work is cut in two by the caller, never by the thread count, so any thread
-// count gives the same digits.
+// thread), each in the caller's floating-point mode. The work is cut in two by the
+// caller, never by the thread count, so any thread count gives the same digits.
 template <class A, class B>
 void sideBySide(A&& a, B&& b) {
-#if defined(__SSE__)
-  const unsigned csr = _mm_getcsr();
+  const unsigned csr = callerMode();
   auto in = [csr](auto&& f) {
-    const unsigned saved = _mm_getcsr();
-    _mm_setcsr(csr);
+    const CallerMode mode(csr);
     f();
-    _mm_setcsr(saved);
   };
-#else
-  auto in = [](auto&& f) { f(); };
-#endif
 #pragma omp parallel sections
   {
 #pragma omp section

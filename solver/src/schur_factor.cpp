@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "cholmod_ordering.hpp"
-#include "dense_kernels.hpp"
 #include "dense_lapack.hpp"
+#include "leading_sweeps.hpp"
 
 namespace groove::detail {
 
@@ -18,6 +18,7 @@ struct SchurFactor::Impl {
   // The leading supernodes' values in single precision (setSinglePrecision): a
   // single-precision factor keeps only these, its double values having served S.
   std::vector<float> xf;
+  LeadingSweeps sweeps;  // of the numeric factor's structure
   // The values the solves read: every leading supernode's, and of one that straddles
   // the boundary only its leading columns (the first nsrow x nc of its column-major
   // block; the rest is L_tt).
@@ -160,6 +161,7 @@ bool SchurFactor::compute(const Eigen::SparseMatrix<double>& A, int nb, const Sc
   m.xf.shrink_to_fit();
   if (m.c.status != CHOLMOD_OK || m.L->minor != m.L->n) return false;
   if (!m.L->is_super) throw std::logic_error("SchurFactor: CHOLMOD gave a simplicial factor");
+  m.sweeps = LeadingSweeps(m.L, nb);
 
   // L_tt from the supernodes whose columns reach into the trailing block.
   Eigen::MatrixXd Ltt = Eigen::MatrixXd::Zero(nt, nt);
@@ -184,88 +186,6 @@ bool SchurFactor::compute(const Eigen::SparseMatrix<double>& A, int nb, const Sc
   return true;
 }
 
-namespace {
-extern "C" {
-void dgemv_(const char* trans, const int* m, const int* n, const double* alpha, const double* a,
-            const int* lda, const double* x, const int* incx, const double* beta, double* y,
-            const int* incy, std::size_t);
-void sgemv_(const char* trans, const int* m, const int* n, const float* alpha, const float* a,
-            const int* lda, const float* x, const int* incx, const float* beta, float* y,
-            const int* incy, std::size_t);
-}
-// OpenBLAS's gemv takes its work buffer from the stack up to a few hundred entries
-// (no lock), so it stays; its trsv always locks (dense_kernels.hpp).
-void gemv(const char* trans, int m, int n, double alpha, const double* a, int lda, const double* x,
-          double beta, double* y) {
-  const int one = 1;
-  dgemv_(trans, &m, &n, &alpha, a, &lda, x, &one, &beta, y, &one, 1);
-}
-void gemv(const char* trans, int m, int n, float alpha, const float* a, int lda, const float* x,
-          float beta, float* y) {
-  const int one = 1;
-  sgemv_(trans, &m, &n, &alpha, a, &lda, x, &one, &beta, y, &one, 1);
-}
-
-// One supernode's columns in the leading block: k1 .. k1 + nc (nc < the supernode's
-// width where it straddles the boundary), its nsrow x width values Ld (column-major),
-// and the rows below those columns.
-template <class T>
-struct LeadingPanel {
-  int k1, nc, nsrow, m;
-  const T* Ld;
-  const int* rows;
-};
-template <class T>
-struct Supernodes {
-  const int *super, *pi, *px, *s;
-  const T* x;
-  std::size_t n;
-  Supernodes(const cholmod_factor* L, const T* values)
-      : super(static_cast<const int*>(L->super)), pi(static_cast<const int*>(L->pi)),
-        px(static_cast<const int*>(L->px)), s(static_cast<const int*>(L->s)), x(values),
-        n(L->nsuper) {}
-  bool leading(std::size_t k, int nb) const { return super[k] < nb; }
-  LeadingPanel<T> panel(std::size_t k, int nb) const {
-    const int k1 = super[k], nc = std::min(super[k + 1], nb) - k1, nsrow = pi[k + 1] - pi[k];
-    return {k1, nc, nsrow, nsrow - nc, x + px[k], s + pi[k] + nc};
-  }
-};
-
-// The triangular solves over the leading columns only, supernode by supernode (in
-// the factor's order). Forward: x_b <- L_bb^-1 x_b, and the trailing entries pick
-// up -L_tb x_b, which is g_t = r_t - L_tb L_bb^-1 r_b = L_tt y_t: the dense L_tt
-// is never touched (with CHOLMOD's full solves it was solved with and multiplied
-// back, 4 n_t^2 flops per stage, the largest dense block of the factor).
-template <class T>
-void forward(const Supernodes<T>& sn, int nb, T* x) {
-  std::vector<T> t;
-  for (std::size_t k = 0; k < sn.n && sn.leading(k, nb); ++k) {
-    const LeadingPanel<T> P = sn.panel(k, nb);
-    kernels::lowerSolve(P.nc, P.Ld, P.nsrow, x + P.k1);
-    if (P.m == 0) continue;
-    t.resize(P.m);
-    gemv("N", P.m, P.nc, T(1), P.Ld + P.nc, P.nsrow, x + P.k1, T(0), t.data());
-    for (int i = 0; i < P.m; ++i) x[P.rows[i]] -= t[i];
-  }
-}
-
-// Back: with the trailing entries set to x_t, x_b <- L_bb^-T (x_b - L_tb^T x_t ...).
-template <class T>
-void back(const Supernodes<T>& sn, int nb, T* x) {
-  std::vector<T> t;
-  for (std::size_t k = sn.n; k-- > 0;) {
-    if (!sn.leading(k, nb)) continue;
-    const LeadingPanel<T> P = sn.panel(k, nb);
-    if (P.m > 0) {
-      t.resize(P.m);
-      for (int i = 0; i < P.m; ++i) t[i] = x[P.rows[i]];
-      gemv("T", P.m, P.nc, T(-1), P.Ld + P.nc, P.nsrow, t.data(), T(1), x + P.k1);
-    }
-    kernels::lowerTransposedSolve(P.nc, P.Ld, P.nsrow, x + P.k1);
-  }
-}
-}  // namespace
-
 void SchurFactor::setSinglePrecision(bool single) {
   Impl& m = *impl_;
   if (!single) {
@@ -284,19 +204,19 @@ void SchurFactor::setSinglePrecision(bool single) {
 // One sweep (forward or back) in the factor's precision.
 template <class Sweep>
 void SchurFactor::sweep(Eigen::VectorXd& x, Sweep&& run) const {
-  if (!single_) return run(Supernodes<double>(impl_->L, static_cast<const double*>(impl_->L->x)), x.data());
+  if (!single_) return run(supernodesOf(impl_->L, static_cast<const double*>(impl_->L->x)), x.data());
   Eigen::VectorXf xf = x.cast<float>();
   FlushDenormals ftz;
-  run(Supernodes<float>(impl_->L, impl_->xf.data()), xf.data());
+  run(supernodesOf<float>(impl_->L, impl_->xf.data()), xf.data());
   x = xf.cast<double>();
 }
 
 void SchurFactor::forwardLeading(Eigen::VectorXd& x) const {
-  sweep(x, [&](const auto& sn, auto* v) { forward(sn, nb_, v); });
+  sweep(x, [&](const auto& sn, auto* v) { impl_->sweeps.forward(sn, v); });
 }
 
 void SchurFactor::backLeading(Eigen::VectorXd& x) const {
-  sweep(x, [&](const auto& sn, auto* v) { back(sn, nb_, v); });
+  sweep(x, [&](const auto& sn, auto* v) { impl_->sweeps.back(sn, v); });
 }
 
 Eigen::VectorXd SchurFactor::condense(const Eigen::VectorXd& r, Eigen::VectorXd& y) const {
@@ -323,6 +243,8 @@ Eigen::VectorXd SchurFactor::solveLeading(const Eigen::VectorXd& r) const {
   condense(full, y);
   return expand(y, Eigen::VectorXd::Zero(n_ - nb_));
 }
+
+const LeadingSweeps& SchurFactor::sweeps() const { return impl_->sweeps; }
 
 long SchurFactor::factorNonZeros() const {
   const Impl& m = *impl_;

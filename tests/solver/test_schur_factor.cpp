@@ -7,11 +7,13 @@
 #include <vector>
 
 #include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
 #include "groove/solver/schur_factor.hpp"
 #include "../../solver/src/dense_kernels.hpp"  // private to the solver: the sweeps' solves
 #include "../../solver/src/dense_lapack.hpp"  // the chord LU
+#include "../../solver/src/leading_sweeps.hpp"  // the sweeps' cut among threads
 #include "../../solver/src/sparse_util.hpp"   // and its sparse products
 
 using groove::detail::SchurFactor;
@@ -165,6 +167,47 @@ TEST(SchurFactor, ConcurrentFactorizationsGiveTheSameDigits) {
     for (int t = 0; t < 4; ++t) team.emplace_back([&, t] { got[t] = solve(); });
     for (auto& t : team) t.join();
     for (const auto& g : got) ASSERT_TRUE(g == ref) << "round " << round << ": max diff " << (g - ref).cwiseAbs().maxCoeff();
+  }
+}
+
+// The sweeps shared among threads: on a grid large enough that the cut has many
+// subtree tasks and top panels of several row blocks, condense and expand give the
+// same bits on 1, 2 and 3 threads, in double and single precision, and the double
+// ones match an independent sparse solve of A_bb.
+TEST(SchurFactor, SweepsGiveTheSameDigitsOnAnyThreadCount) {
+  const int n1 = 26, n2 = 22, n3 = 14, nt = n1 * n2, n = n1 * n2 * n3, nb = n - nt;
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> P(n);
+  for (int a = 0; a < n; ++a) P.indices()[a] = (a + nb) % n;
+  Eigen::SparseMatrix<double> A;
+  A = gridMatrix(n1, n2, n3).twistedBy(P);
+  const Eigen::VectorXd r = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0).array().sin();
+  const Eigen::VectorXd xt = Eigen::VectorXd::LinSpaced(nt, 0.5, -0.3).array().cos();
+  const int threads0 = omp_get_max_threads();
+  for (bool single : {false, true}) {
+    SchurFactor sf;
+    sf.setSinglePrecision(single);
+    ASSERT_TRUE(sf.compute(A, nb));
+    EXPECT_GE(sf.sweeps().tasks(), 8);
+    EXPECT_LT(sf.sweeps().topShare(), 0.9);
+    std::vector<Eigen::VectorXd> g(3), x(3);
+    for (int t = 1; t <= 3; ++t) {
+      omp_set_num_threads(t);
+      Eigen::VectorXd y;
+      g[t - 1] = sf.condense(r, y);
+      x[t - 1] = sf.expand(y, xt);
+    }
+    omp_set_num_threads(threads0);
+    for (int t = 2; t <= 3; ++t) {
+      EXPECT_TRUE(g[t - 1] == g[0]) << "single " << single << ", " << t << " threads";
+      EXPECT_TRUE(x[t - 1] == x[0]) << "single " << single << ", " << t << " threads";
+    }
+    if (single) continue;
+    const Eigen::SparseMatrix<double> Abb = A.topLeftCorner(nb, nb), Abt = A.topRightCorner(nb, nt);
+    Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> llt(Abb);
+    const Eigen::VectorXd xb_ref = llt.solve(r.head(nb) - Abt * xt);
+    const Eigen::VectorXd g_ref = r.tail(nt) - Abt.transpose() * llt.solve(r.head(nb));
+    EXPECT_LT((x[0] - xb_ref).norm(), 1e-12 * xb_ref.norm());
+    EXPECT_LT((g[0] - g_ref).norm(), 1e-12 * g_ref.norm());
   }
 }
 

@@ -9,13 +9,16 @@
 //   * the leading unknowns for given trailing ones, x_b = A_bb^-1 (r_b - A_bt x_t),
 //     from the back solve L_bb^T x_b = y_b - L_tb^T x_t.
 // A stage of the implicit integrator (condense, a small dense Newton, expand)
-// then costs one forward and one back solve, neither of which touches L_tt.
+// then costs one forward and one back solve, neither of which touches L_tt; the
+// threads share them with the same digits on any count (leading_sweeps.hpp).
 // The leading block is ordered by AMD or METIS (whichever CHOLMOD finds sparser);
 // CHOLMOD (supernodal, BLAS) factorizes.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
 namespace groove::detail {
+
+class LeadingSweeps;
 
 class SchurFactor {
  public:
@@ -57,6 +60,8 @@ class SchurFactor {
   /// cannot go back to double.
   void setSinglePrecision(bool single);
   long factorNonZeros() const;
+  /// How condense and expand share their sweeps among threads (leading_sweeps.hpp).
+  const LeadingSweeps& sweeps() const;
   int leading() const { return nb_; }
 
  private:

@@ -1,0 +1,246 @@
+#include "leading_sweeps.hpp"
+
+#include <cholmod.h>
+
+#include <queue>
+#include <utility>
+
+#include "dense_kernels.hpp"
+#include "dense_lapack.hpp"
+
+namespace groove::detail {
+
+namespace {
+extern "C" {
+void dgemv_(const char* trans, const int* m, const int* n, const double* alpha, const double* a,
+            const int* lda, const double* x, const int* incx, const double* beta, double* y,
+            const int* incy, std::size_t);
+void sgemv_(const char* trans, const int* m, const int* n, const float* alpha, const float* a,
+            const int* lda, const float* x, const int* incx, const float* beta, float* y,
+            const int* incy, std::size_t);
+}
+// OpenBLAS's gemv takes its work buffer from the stack up to a few hundred entries
+// (no lock), so it stays; its trsv always locks (dense_kernels.hpp).
+void gemv(const char* trans, int m, int n, double alpha, const double* a, int lda, const double* x,
+          double beta, double* y) {
+  const int one = 1;
+  dgemv_(trans, &m, &n, &alpha, a, &lda, x, &one, &beta, y, &one, 1);
+}
+void gemv(const char* trans, int m, int n, float alpha, const float* a, int lda, const float* x,
+          float beta, float* y) {
+  const int one = 1;
+  sgemv_(trans, &m, &n, &alpha, a, &lda, x, &one, &beta, y, &one, 1);
+}
+
+// One supernode of the forward sweep: x_k <- L_kk^-1 x_k, and t = L_rk x_k, what
+// its rows below are to lose.
+template <class T>
+void forwardPanel(const LeadingPanel<T>& P, T* x, std::vector<T>& t) {
+  kernels::lowerSolve(P.nc, P.Ld, P.nsrow, x + P.k1);
+  t.resize(std::size_t(P.m));
+  if (P.m > 0) gemv("N", P.m, P.nc, T(1), P.Ld + P.nc, P.nsrow, x + P.k1, T(0), t.data());
+}
+
+// One supernode of the back sweep, its rows below final: x_k <- L_kk^-T (x_k - L_rk^T x_r).
+template <class T>
+void backPanel(const LeadingPanel<T>& P, T* x, std::vector<T>& t) {
+  if (P.m > 0) {
+    t.resize(std::size_t(P.m));
+    for (int i = 0; i < P.m; ++i) t[i] = x[P.rows[i]];
+    gemv("T", P.m, P.nc, T(-1), P.Ld + P.nc, P.nsrow, t.data(), T(1), x + P.k1);
+  }
+  kernels::lowerTransposedSolve(P.nc, P.Ld, P.nsrow, x + P.k1);
+}
+
+// The top's panels are the separators nearest the face, few but the larger part of
+// the flops: their products with the rows below are cut into blocks of kRows rows,
+// shared among threads (a fixed cut: the same digits on any thread count).
+constexpr int kRows = 256;
+int rowBlocks(int m) { return (m + kRows - 1) / kRows; }
+
+template <class T>
+void forwardTopPanel(const LeadingPanel<T>& P, T* x, std::vector<T>& t) {
+  kernels::lowerSolve(P.nc, P.Ld, P.nsrow, x + P.k1);
+  t.resize(std::size_t(P.m));
+  const int nblock = rowBlocks(P.m);
+  const unsigned csr = callerMode();
+#pragma omp parallel for schedule(static) if (nblock > 1)
+  for (int c = 0; c < nblock; ++c) {
+    const CallerMode mode(csr);
+    const int r0 = c * kRows, mr = std::min(kRows, P.m - r0);
+    gemv("N", mr, P.nc, T(1), P.Ld + P.nc + r0, P.nsrow, x + P.k1, T(0), t.data() + r0);
+  }
+  for (int q = 0; q < P.m; ++q) x[P.rows[q]] -= t[q];
+}
+
+// x_k -= L_rk^T x_r as one partial sum per block of rows, added in block order.
+template <class T>
+void backTopPanel(const LeadingPanel<T>& P, T* x, std::vector<T>& t, std::vector<T>& part) {
+  const int nblock = rowBlocks(P.m);
+  t.resize(std::size_t(P.m));
+  for (int i = 0; i < P.m; ++i) t[i] = x[P.rows[i]];
+  part.assign(std::size_t(nblock) * std::size_t(P.nc), T(0));
+  const unsigned csr = callerMode();
+#pragma omp parallel for schedule(static) if (nblock > 1)
+  for (int c = 0; c < nblock; ++c) {
+    const CallerMode mode(csr);
+    const int r0 = c * kRows, mr = std::min(kRows, P.m - r0);
+    gemv("T", mr, P.nc, T(1), P.Ld + P.nc + r0, P.nsrow, t.data() + r0, T(0),
+         part.data() + std::size_t(c) * std::size_t(P.nc));
+  }
+  for (int c = 0; c < nblock; ++c)
+    for (int j = 0; j < P.nc; ++j) x[P.k1 + j] -= part[std::size_t(c) * std::size_t(P.nc) + j];
+  kernels::lowerTransposedSolve(P.nc, P.Ld, P.nsrow, x + P.k1);
+}
+
+// The cut's grain: subtrees are split until none holds more than this share of the
+// flops, then dealt to kTasks tasks heaviest first (each to the lightest so far).
+constexpr double kGrain = 1.0 / 64;
+constexpr int kTasks = 16;
+}  // namespace
+
+template <class T>
+Supernodes<T> supernodesOf(const cholmod_factor* L, const T* x) {
+  return {static_cast<const int*>(L->super), static_cast<const int*>(L->pi), static_cast<const int*>(L->px),
+          static_cast<const int*>(L->s), x, int(L->nsuper)};
+}
+
+LeadingSweeps::LeadingSweeps(const cholmod_factor* L, int nb) : nb_(nb) {
+  const Supernodes<double> sn = supernodesOf<double>(L, nullptr);
+  const int n = int(L->n);
+  int nlead = 0;
+  while (nlead < sn.n && sn.leading(nlead, nb)) ++nlead;
+  std::vector<int> owner(std::size_t(n), -1);  // column -> its supernode
+  for (int k = 0; k < sn.n; ++k)
+    for (int j = sn.super[k]; j < sn.super[k + 1]; ++j) owner[j] = k;
+
+  // The forest: a supernode's parent holds the first row below its columns; the one
+  // that straddles the boundary, and any whose parent is it or trailing, are roots.
+  std::vector<int> parent(std::size_t(nlead), -1);
+  std::vector<double> w(static_cast<std::size_t>(nlead)), W(static_cast<std::size_t>(nlead), 0.0);
+  std::vector<std::vector<int>> children(static_cast<std::size_t>(nlead));
+  std::vector<int> task(std::size_t(nlead), -1);  // -2: top
+  double total = 0;
+  for (int k = 0; k < nlead; ++k) {
+    const LeadingPanel<double> P = sn.panel(k, nb);
+    w[k] = double(P.nc) * double(P.nc + 2 * P.m);
+    total += w[k];
+    if (sn.super[k + 1] > nb) {
+      task[k] = -2;
+      continue;
+    }
+    if (P.m == 0) continue;
+    const int p = owner[*std::min_element(P.rows, P.rows + P.m)];
+    if (p < nlead && sn.super[p + 1] <= nb) {
+      parent[k] = p;
+      children[p].push_back(k);
+    }
+  }
+  for (int k = 0; k < nlead; ++k) {  // (a parent comes after its children)
+    W[k] += w[k];
+    if (parent[k] >= 0) W[parent[k]] += W[k];
+  }
+
+  // Split the heaviest subtree (its root to the top) until each is at most the grain.
+  std::priority_queue<std::pair<double, int>> heavy;  // (weight, -root)
+  std::vector<int> roots;
+  for (int k = 0; k < nlead; ++k)
+    if (parent[k] < 0 && task[k] != -2) heavy.push({W[k], -k});
+  while (!heavy.empty()) {
+    const int r = -heavy.top().second;
+    const bool split = W[r] > kGrain * total && !children[r].empty();
+    heavy.pop();
+    if (!split) {
+      roots.push_back(r);
+      continue;
+    }
+    task[r] = -2;
+    for (int c : children[r]) heavy.push({W[c], -c});
+  }
+  // Deal the subtrees (taken heaviest first) to the lightest task.
+  std::vector<double> load(kTasks, 0.0);
+  for (int r : roots) {
+    const int b = int(std::min_element(load.begin(), load.end()) - load.begin());
+    load[b] += W[r];
+    task[r] = b;
+  }
+  for (int k = nlead; k-- > 0;)
+    if (task[k] == -1) task[k] = task[parent[k]];  // (a root has its task already)
+
+  std::vector<std::vector<int>> tasks(kTasks);
+  double top = 0;
+  for (int k = 0; k < nlead; ++k) {
+    if (task[k] == -2) {
+      top_.push_back(k);
+      top += w[k];
+    } else {
+      tasks[task[k]].push_back(k);
+    }
+  }
+  for (auto& t : tasks)
+    if (!t.empty()) tasks_.push_back(std::move(t));
+  top_share_ = total > 0 ? top / total : 0.0;
+
+  // The rows the tasks send to: the top's leading columns and the trailing block.
+  slot_.assign(std::size_t(n), -1);
+  auto addSlot = [&](int row) {
+    slot_[row] = int(slot_row_.size());
+    slot_row_.push_back(row);
+  };
+  for (int k : top_)
+    for (int j = sn.super[k]; j < std::min(sn.super[k + 1], nb); ++j) addSlot(j);
+  for (int j = nb; j < n; ++j) addSlot(j);
+}
+
+template <class T>
+void LeadingSweeps::forward(const Supernodes<T>& sn, T* x) const {
+  const int ntask = int(tasks_.size()), ns = int(slot_row_.size());
+  std::vector<T> sent(std::size_t(ntask) * std::size_t(ns), T(0));
+  const unsigned csr = callerMode();
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int i = 0; i < ntask; ++i) {
+    const CallerMode mode(csr);
+    std::vector<T> t;
+    T* mine = sent.data() + std::size_t(i) * std::size_t(ns);
+    for (int k : tasks_[i]) {
+      const LeadingPanel<T> P = sn.panel(k, nb_);
+      forwardPanel(P, x, t);
+      for (int q = 0; q < P.m; ++q) {
+        const int r = P.rows[q], e = slot_[r];
+        if (e < 0)
+          x[r] -= t[q];
+        else
+          mine[e] += t[q];
+      }
+    }
+  }
+  for (int i = 0; i < ntask; ++i) {
+    const T* theirs = sent.data() + std::size_t(i) * std::size_t(ns);
+    for (int e = 0; e < ns; ++e) x[slot_row_[e]] -= theirs[e];
+  }
+  std::vector<T> t;
+  for (int k : top_) forwardTopPanel(sn.panel(k, nb_), x, t);
+}
+
+template <class T>
+void LeadingSweeps::back(const Supernodes<T>& sn, T* x) const {
+  std::vector<T> t, part;
+  for (auto k = top_.rbegin(); k != top_.rend(); ++k) backTopPanel(sn.panel(*k, nb_), x, t, part);
+  const int ntask = int(tasks_.size());
+  const unsigned csr = callerMode();
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int i = 0; i < ntask; ++i) {
+    const CallerMode mode(csr);
+    std::vector<T> ti;
+    for (auto k = tasks_[i].rbegin(); k != tasks_[i].rend(); ++k) backPanel(sn.panel(*k, nb_), x, ti);
+  }
+}
+
+template Supernodes<double> supernodesOf(const cholmod_factor*, const double*);
+template Supernodes<float> supernodesOf(const cholmod_factor*, const float*);
+template void LeadingSweeps::forward(const Supernodes<double>&, double*) const;
+template void LeadingSweeps::forward(const Supernodes<float>&, float*) const;
+template void LeadingSweeps::back(const Supernodes<double>&, double*) const;
+template void LeadingSweeps::back(const Supernodes<float>&, float*) const;
+
+}  // namespace groove::detail
