@@ -108,26 +108,36 @@ CompressedSchur::CompressedSchur(const Eigen::MatrixXd& S, const FaceDofs& dofs,
   }
 }
 
+// A cluster's product: its children's, side by side where the cluster is large (the
+// cut is by size, never by the thread count), then its coupling of the two.
+void CompressedSchur::applyIn(int c, const Eigen::VectorXd& xp, Eigen::VectorXd& yp) const {
+  const int f = first_[c], m = last_[c] - f;
+  if (tree_.isLeaf(c)) {
+    gemm(false, false, 1.0, D_[c], xp.segment(f, m), 1.0, yp.segment(f, m));
+    return;
+  }
+  const auto& cl = tree_.clusters()[c];
+  const int a = cl.child[0], b = cl.child[1], r = int(U_[c].cols());
+  if (m >= kSideBySide)
+    sideBySide([&] { applyIn(a, xp, yp); }, [&] { applyIn(b, xp, yp); });
+  else {
+    applyIn(a, xp, yp);
+    applyIn(b, xp, yp);
+  }
+  if (r == 0) return;
+  const int fa = first_[a], ma = last_[a] - fa, fb = first_[b], mb = last_[b] - fb;
+  Eigen::VectorXd t(r);
+  gemm(true, false, 1.0, V_[c], xp.segment(fb, mb), 0.0, t);
+  gemm(false, false, 1.0, U_[c], t, 1.0, yp.segment(fa, ma));
+  gemm(true, false, 1.0, U_[c], xp.segment(fa, ma), 0.0, t);
+  gemm(false, false, 1.0, V_[c], t, 1.0, yp.segment(fb, mb));
+}
+
 void CompressedSchur::apply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
   const int nf = int(perm_.size());
-  Eigen::VectorXd xp(nf), yp = Eigen::VectorXd::Zero(nf), t;
+  Eigen::VectorXd xp(nf), yp = Eigen::VectorXd::Zero(nf);
   for (int p = 0; p < nf; ++p) xp[p] = x[perm_[p]];
-  const auto& cl = tree_.clusters();
-  for (int c = 0; c < int(cl.size()); ++c) {
-    if (tree_.isLeaf(c)) {
-      const int f = first_[c], m = last_[c] - f;
-      gemm(false, false, 1.0, D_[c], xp.segment(f, m), 1.0, yp.segment(f, m));
-      continue;
-    }
-    const int a = cl[c].child[0], b = cl[c].child[1], r = int(U_[c].cols());
-    if (r == 0) continue;
-    const int fa = first_[a], ma = last_[a] - fa, fb = first_[b], mb = last_[b] - fb;
-    t.resize(r);
-    gemm(true, false, 1.0, V_[c], xp.segment(fb, mb), 0.0, t);
-    gemm(false, false, 1.0, U_[c], t, 1.0, yp.segment(fa, ma));
-    gemm(true, false, 1.0, U_[c], xp.segment(fa, ma), 0.0, t);
-    gemm(false, false, 1.0, V_[c], t, 1.0, yp.segment(fb, mb));
-  }
+  if (nf > 0) applyIn(0, xp, yp);
   y.resize(nf);
   for (int p = 0; p < nf; ++p) y[perm_[p]] = yp[p];
 }

@@ -47,6 +47,9 @@ class CompressedSchur {
   double bytes() const;
 
  private:
+  // Clusters of at least this many positions run their children's products side by side.
+  static constexpr int kSideBySide = 1024;
+  void applyIn(int c, const Eigen::VectorXd& xp, Eigen::VectorXd& yp) const;
   ClusterTree tree_;
   std::vector<int> perm_;  // position -> face dof
   std::vector<int> pos_;   // face dof -> position

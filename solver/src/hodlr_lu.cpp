@@ -117,8 +117,14 @@ void HodlrLU::solveIn(int c, Eigen::Ref<Eigen::MatrixXf> B) const {
   const auto& cl = tree_->clusters()[c];
   const int m0 = nodes_[cl.child[0]].end - nodes_[cl.child[0]].begin;
   const int m1 = int(B.rows()) - m0, r = int(n.P.cols());
-  solveIn(cl.child[0], B.topRows(m0));
-  solveIn(cl.child[1], B.bottomRows(m1));
+  // The two halves are independent: side by side where large (cut by size, so the
+  // same digits on any thread count).
+  if (B.rows() >= kSideBySide)
+    sideBySide([&] { solveIn(cl.child[0], B.topRows(m0)); }, [&] { solveIn(cl.child[1], B.bottomRows(m1)); });
+  else {
+    solveIn(cl.child[0], B.topRows(m0));
+    solveIn(cl.child[1], B.bottomRows(m1));
+  }
   if (r == 0) return;
   Eigen::MatrixXf t(2 * r, B.cols());
   gemm(true, false, 1.0f, n.Q, B.bottomRows(m1), 0.0f, t.topRows(r));

@@ -35,6 +35,8 @@ class HodlrLU {
   double bytes() const;
 
  private:
+  // Solves of at least this many unknowns run their halves side by side.
+  static constexpr int kSideBySide = 1024;
   struct Node {
     int begin = 0, end = 0;  // unknown positions
     PivotedLU<float> lu;                      // a leaf's block

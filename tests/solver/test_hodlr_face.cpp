@@ -4,6 +4,8 @@
 // face systems' products and solves.
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <Eigen/Dense>
 #include <random>
 
@@ -30,6 +32,20 @@ BlockModel makeBlock(double dx) {
   return BlockModel(generateMesh(g, mo), g, Material{}, Friction{}, Loading{});
 }
 
+// The flat block's face at dx with the bulk graded in z only (the z-graded family).
+BlockModel makeFlatBlock(double dx) {
+  GrooveDesign g;
+  g.L = 2.0;
+  g.phi = 0.0;
+  MeshOptions mo;
+  mo.dx = dx;
+  mo.grading = 1.3;
+  mo.dx_max = 0.25;
+  mo.uniform_y = true;
+  mo.half = true;
+  return BlockModel(generateMesh(g, mo), g, Material{}, Friction{}, Loading{});
+}
+
 // One factorization of A(d) and its dense face system, with some nodes open.
 struct Face {
   BlockModel block;
@@ -39,7 +55,8 @@ struct Face {
   ImplicitOptions opt;
   ImplicitStats stats;
   std::unique_ptr<FactorCache> cache;
-  Face(double d, double dx = 0.125) : block(makeBlock(dx)) {
+  explicit Face(double d, double dx = 0.125) : Face(d, makeBlock(dx)) {}
+  Face(double d, BlockModel b) : block(std::move(b)) {
     std::vector<Gap> gap(dofs.nodes(), Gap::Closed);
     for (int i = 0; i < dofs.nodes(); i += 7) gap[i] = Gap::Open;
     dofs.classify(gap);
@@ -131,6 +148,34 @@ TEST(HodlrLU, SolvesTheNewtonMatrixAsADenseLU) {
     EXPECT_LT((x - xd).norm(), 1e-6 * xd.norm()) << "seed " << seed;
     EXPECT_LT((N * x - r).norm(), 1e-6 * r.norm());
   }
+}
+
+// A face large enough that the product and the LU solve run their top halves side
+// by side: the same bits on 1 and 2 threads (the compression and the LU's
+// factorization share their clusters among threads the same way).
+TEST(HodlrLU, ProductsAndSolvesGiveTheSameDigitsOnAnyThreadCount) {
+  Face f(0.3, makeFlatBlock(1.0 / 24));
+  const FaceDofs& dofs = f.dofs;
+  const int nf = int(f.S().rows()), nx = dofs.unknowns();
+  ASSERT_GE(nx, 1024);  // (halves side by side)
+  const FrictionLinearization lin = someLinearization(dofs, 3u);
+  const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(nf, -1.0, 2.0).array().sin();
+  const Eigen::VectorXd r = Eigen::VectorXd::LinSpaced(nx, 2.0, -1.0).array().cos();
+  const int threads0 = omp_get_max_threads();
+  std::vector<Eigen::VectorXd> Sx(2), sol(2);
+  for (int t = 1; t <= 2; ++t) {
+    omp_set_num_threads(t);
+    const CompressedSchur c(f.S(), dofs, 1e-8, 32);
+    c.apply(x, Sx[t - 1]);
+    HodlrLU lu;
+    lu.setUnknowns(c, dofs);
+    lu.factorize(c, dofs, lin, 0.3, 1e-5 * c.tau() / 1e-8);
+    sol[t - 1] = lu.solve(r);
+  }
+  omp_set_num_threads(threads0);
+  EXPECT_TRUE(Sx[1] == Sx[0]);
+  EXPECT_TRUE(sol[1] == sol[0]);
+  EXPECT_TRUE(sol[0].allFinite());
 }
 
 // The hodlr face system against the dense one on the same factor: S x and G_z x
