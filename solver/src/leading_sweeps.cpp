@@ -59,12 +59,12 @@ constexpr int kRows = 256;
 int rowBlocks(int m) { return (m + kRows - 1) / kRows; }
 
 template <class T>
-void forwardTopPanel(const LeadingPanel<T>& P, T* x, std::vector<T>& t) {
+void forwardTopPanel(const LeadingPanel<T>& P, T* x, std::vector<T>& t, bool parallel) {
   kernels::lowerSolve(P.nc, P.Ld, P.nsrow, x + P.k1);
   t.resize(std::size_t(P.m));
   const int nblock = rowBlocks(P.m);
   const unsigned csr = callerMode();
-#pragma omp parallel for schedule(static) if (nblock > 1)
+#pragma omp parallel for schedule(static) if (parallel && nblock > 1)
   for (int c = 0; c < nblock; ++c) {
     const CallerMode mode(csr);
     const int r0 = c * kRows, mr = std::min(kRows, P.m - r0);
@@ -75,13 +75,13 @@ void forwardTopPanel(const LeadingPanel<T>& P, T* x, std::vector<T>& t) {
 
 // x_k -= L_rk^T x_r as one partial sum per block of rows, added in block order.
 template <class T>
-void backTopPanel(const LeadingPanel<T>& P, T* x, std::vector<T>& t, std::vector<T>& part) {
+void backTopPanel(const LeadingPanel<T>& P, T* x, std::vector<T>& t, std::vector<T>& part, bool parallel) {
   const int nblock = rowBlocks(P.m);
   t.resize(std::size_t(P.m));
   for (int i = 0; i < P.m; ++i) t[i] = x[P.rows[i]];
   part.assign(std::size_t(nblock) * std::size_t(P.nc), T(0));
   const unsigned csr = callerMode();
-#pragma omp parallel for schedule(static) if (nblock > 1)
+#pragma omp parallel for schedule(static) if (parallel && nblock > 1)
   for (int c = 0; c < nblock; ++c) {
     const CallerMode mode(csr);
     const int r0 = c * kRows, mr = std::min(kRows, P.m - r0);
@@ -97,6 +97,10 @@ void backTopPanel(const LeadingPanel<T>& P, T* x, std::vector<T>& t, std::vector
 // flops, then dealt to kTasks tasks heaviest first (each to the lightest so far).
 constexpr double kGrain = 1.0 / 64;
 constexpr int kTasks = 16;
+// Sweeps of fewer flops stay on the caller's thread: a few milliseconds would not pay
+// the forks and joins (on a busy machine each join can wait a whole time slice).
+// The tasks and blocks are the same either way, and so are the digits.
+constexpr double kParallelFlops = 2e7;
 }  // namespace
 
 template <class T>
@@ -180,6 +184,7 @@ LeadingSweeps::LeadingSweeps(const cholmod_factor* L, int nb) : nb_(nb) {
   for (auto& t : tasks)
     if (!t.empty()) tasks_.push_back(std::move(t));
   top_share_ = total > 0 ? top / total : 0.0;
+  parallel_ = total >= kParallelFlops;
 
   // The rows the tasks send to: the top's leading columns and the trailing block.
   slot_.assign(std::size_t(n), -1);
@@ -197,7 +202,7 @@ void LeadingSweeps::forward(const Supernodes<T>& sn, T* x) const {
   const int ntask = int(tasks_.size()), ns = int(slot_row_.size());
   std::vector<T> sent(std::size_t(ntask) * std::size_t(ns), T(0));
   const unsigned csr = callerMode();
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) if (parallel_)
   for (int i = 0; i < ntask; ++i) {
     const CallerMode mode(csr);
     std::vector<T> t;
@@ -219,16 +224,16 @@ void LeadingSweeps::forward(const Supernodes<T>& sn, T* x) const {
     for (int e = 0; e < ns; ++e) x[slot_row_[e]] -= theirs[e];
   }
   std::vector<T> t;
-  for (int k : top_) forwardTopPanel(sn.panel(k, nb_), x, t);
+  for (int k : top_) forwardTopPanel(sn.panel(k, nb_), x, t, parallel_);
 }
 
 template <class T>
 void LeadingSweeps::back(const Supernodes<T>& sn, T* x) const {
   std::vector<T> t, part;
-  for (auto k = top_.rbegin(); k != top_.rend(); ++k) backTopPanel(sn.panel(*k, nb_), x, t, part);
+  for (auto k = top_.rbegin(); k != top_.rend(); ++k) backTopPanel(sn.panel(*k, nb_), x, t, part, parallel_);
   const int ntask = int(tasks_.size());
   const unsigned csr = callerMode();
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) if (parallel_)
   for (int i = 0; i < ntask; ++i) {
     const CallerMode mode(csr);
     std::vector<T> ti;

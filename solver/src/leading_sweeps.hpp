@@ -60,6 +60,8 @@ class LeadingSweeps {
   /// The share of the sweeps' flops left to one thread (the top).
   double topShare() const { return top_share_; }
   int tasks() const { return int(tasks_.size()); }
+  /// Whether the sweeps are large enough to share (the same digits either way).
+  bool parallel() const { return parallel_; }
 
  private:
   int nb_ = 0;
@@ -68,6 +70,7 @@ class LeadingSweeps {
   std::vector<int> slot_;                // row -> its buffer entry (top and trailing rows), else -1
   std::vector<int> slot_row_;            // buffer entry -> row
   double top_share_ = 0;
+  bool parallel_ = false;
 };
 
 }  // namespace groove::detail

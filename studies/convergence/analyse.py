@@ -6,7 +6,7 @@ value with its error bar (Richardson where the three values are monotone and giv
 order in [0.5, 6], otherwise the spread of the three, saying which).
 
   analyse.py --out OUT [--into DIR] N1 N2 ...
-reads OUT/convergence_hN (and OUT/convergence_hNmax_tol4), writes
+reads OUT/convergence_hN (and OUT/convergence_hN_tol4 where run), writes
 OUT/convergence/summary.json, table.md and convergence.png, and copies the first two
 into DIR (the committed record) when given.
 """
@@ -108,12 +108,24 @@ def load(out, levels):
             continue
         for run in pl.runs(d):
             cases.setdefault(case_key(run), []).append(run_record(run, n))
-    tol4 = {}
-    d = os.path.join(out, "convergence_h%d_tol4" % levels[-1])
-    if os.path.isdir(d):
-        for run in pl.runs(d):
-            tol4[case_key(run)] = run_record(run, levels[-1])
+    tol4 = {}  # case -> the runs at tol / 4, by level
+    for n in levels:
+        d = os.path.join(out, "convergence_h%d_tol4" % n)
+        if os.path.isdir(d):
+            for run in pl.runs(d):
+                tol4.setdefault(case_key(run), []).append(run_record(run, n))
     return cases, tol4
+
+
+def time_error(t, runs):
+    """A tol / 4 run against the same level at the study's tolerance."""
+    base = next((r for r in runs if r["N"] == t["N"]), None)
+
+    def diff(q):
+        return t[q] - base[q] if base and t[q] is not None and base[q] is not None else None
+    return dict(N=t["N"], tol=t["tol"], mu_M=t["mu_M"], mu_first=t["mu_first"], periodic=t["periodic"],
+                cycles=t["cycles"], wall_s=t["wall_s"], mu_M_difference=diff("mu_M"),
+                mu_first_difference=diff("mu_first"))
 
 
 def summarise(cases, tol4):
@@ -127,12 +139,7 @@ def summarise(cases, tol4):
                  extrapolated=dict(mu_M=ext["mu_M"]["value"], mu_M_error=ext["mu_M"]["error"],
                                    order=ext["mu_M"]["order"], method=ext["mu_M"]["method"]),
                  extrapolated_all=ext)
-        if key in tol4:
-            t = tol4[key]
-            fine = runs[-1]
-            c["time_error"] = dict(N=t["N"], tol=t["tol"], mu_M=t["mu_M"],
-                                   mu_M_difference=(t["mu_M"] - fine["mu_M"]) if t["mu_M"] and fine["mu_M"]
-                                   else None)
+        c["time_error"] = [time_error(t, runs) for t in sorted(tol4.get(key, []), key=lambda r: r["N"])]
         out.append(c)
     return out
 
@@ -161,10 +168,10 @@ def table(cases):
             x = e[q]
             lines.append("* %s extrapolated: %s +- %s (order %s; %s)" % (
                 label, fmt(x["value"]), fmt(x["error"]), fmt(x["order"], 2), x["method"]))
-        if "time_error" in c:
-            t = c["time_error"]
-            lines.append("* time error at H/%d: mu_M at tol %g is %s (%s from tol 1e-3)" % (
-                t["N"], t["tol"], fmt(t["mu_M"]), fmt(t["mu_M_difference"], 5)))
+        for t in c["time_error"]:
+            lines.append("* time error at H/%d: at tol %g mu_M is %s (%s from the study's tolerance), "
+                         "the first peak %s (%s)" % (t["N"], t["tol"], fmt(t["mu_M"]), fmt(t["mu_M_difference"], 5),
+                                                     fmt(t["mu_first"]), fmt(t["mu_first_difference"], 5)))
         lines.append("")
     return "\n".join(lines)
 

@@ -3,11 +3,12 @@
 # growing only in z away from the face): the flat block at P_ext = 0.003 and 0.006 and
 # the grooved block phi = d = 0.5 (n_x = 1 and 3) at 0.003, each run to periodic
 # stick-slip or CYCLES bulk slips, at face cells H/N for N in LEVELS; the flat block
-# at 0.003 also at tol / 4 on the finest level (the time error). analyse.py then
+# at 0.003 also at tol / 4 on the levels TOL4 (the time error). analyse.py then
 # writes summary.json, the table and the plot.
 #   studies/convergence/run.sh
 #   LEVELS   face resolutions N of dx = H/N (default "12 16 24 32 48")
 #   FLAT48   the levels above 32 are run for the flat block at 0.003 only (default 1)
+#   TOL4     the levels run again at tol / 4 (default: the finest of LEVELS)
 #   OUT, CYCLES, THREADS, JOBS, GROOVE as in studies/paper/common.sh
 # Every level is one sweep: finished runs are reused from the run cache, and a run
 # killed part way continues from its checkpoint.
@@ -17,6 +18,7 @@ LEVELS="${LEVELS:-12 16 24 32 48}"
 FLAT48="${FLAT48:-1}"
 if [ "$QUICK" = 1 ]; then LEVELS="4 6 8"; fi
 finest="${LEVELS##* }"
+TOL4="${TOL4:-$finest}"
 
 case_tables() {  # N [first]: the [[case]] tables of level N (first: only the first)
   local n="$1"
@@ -50,5 +52,5 @@ TOML
 }
 
 for n in $LEVELS; do level "$n" | sweep "convergence_h$n"; done
-level "$finest" 'tol = 0.00025' first | sweep "convergence_h${finest}_tol4"
+for n in $TOL4; do level "$n" 'tol = 0.00025' first | sweep "convergence_h${n}_tol4"; done
 "$PY" "$HERE/analyse.py" --out "$OUT" --into "$HERE" $LEVELS

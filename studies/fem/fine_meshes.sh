@@ -9,6 +9,9 @@
 #   h24     z-graded H/24, dense against hodlr, side by side, 9,000 MB each
 #   h32     z-graded H/32, hodlr, 2 threads, 12,000 MB
 #   h48     z-graded H/48 (the paper's face), hodlr, 2 threads, 20,000 MB
+#   threads z-graded H/THREADS_N (default 32), hodlr, the first THREADS_STEPS (1,000)
+#           steps on 1 and on 2 threads, one after the other (nothing beside them),
+#           and whether their traces agree to the bit
 # Every run checkpoints; the script started again skips finished runs and resumes the
 # others from their checkpoints. Writes OUT/*.json (and the run files in OUT/runs/,
 # which the measured record leaves out) and OUT/summary.md.
@@ -63,7 +66,20 @@ for part in $PARTS; do
       wait ;;
     h32) run h32_hodlr 2 "${MESH[@]}" --dx "$(dx 32)" --cycles "$CYCLES" --memory-limit 12000 --face-solver hodlr ;;
     h48) run h48_hodlr 2 "${MESH[@]}" --dx "$(dx 48)" --cycles 3 --memory-limit 20000 --face-solver hodlr ;;
-    *) echo "fine_meshes: unknown part '$part' (plans reach h24 h32 h48)" >&2; exit 2 ;;
+    threads)
+      n="${THREADS_N:-32}" steps="${THREADS_STEPS:-1000}"
+      for t in 1 2; do
+        run "threads_h${n}_t$t" $t "${MESH[@]}" --dx "$(dx "$n")" --max-steps "$steps" --memory-limit 12000 \
+          --face-solver hodlr --threads $t
+      done
+      python3 - "$OUT/runs/threads_h${n}_t1.h5" "$OUT/runs/threads_h${n}_t2.h5" > "$OUT/threads_h${n}_digits.txt" <<'PY'
+import sys, h5py, numpy as np
+a, b = (h5py.File(f, "r")["timeseries"] for f in sys.argv[1:3])
+same = all(np.array_equal(a[k][:], b[k][:]) for k in a)
+print("traces on 1 and 2 threads: " + ("the same to the bit" if same else "DIFFERENT"), "(%d samples)" % len(a["t"]))
+PY
+      cat "$OUT/threads_h${n}_digits.txt" ;;
+    *) echo "fine_meshes: unknown part '$part' (plans reach h24 h32 h48 threads)" >&2; exit 2 ;;
   esac
 done
 rm -f "$OUT/runs/plan.h5"

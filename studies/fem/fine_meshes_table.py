@@ -32,7 +32,7 @@ def plans(out):
 
 def runs(out):
     lines = ["| run | threads | cache | steps | bulk slips, peaks | factorizations (s) | reached stages "
-             "(passes) | face Newton s | wall s | peak MB (plan) |", "|---|---|---|---|---|---|---|---|---|---|"]
+             "(passes) | face Newton s | solves s | wall s | peak MB (plan) |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     any_run = False
     for f in sorted(glob.glob(os.path.join(out, "*.json"))):
         try:
@@ -44,10 +44,10 @@ def runs(out):
         any_run = True
         i, mem = j["implicit"], j["memory"]
         peaks = ", ".join("%.4f" % e["mu_peak"] for e in j.get("events", []))
-        lines.append("| %s (%s) | %s | %s | %s | %d: %s | %d (%.0f) | %d (%d) | %.0f | %.0f | %.0f (%.0f) |" % (
+        lines.append("| %s (%s) | %s | %s | %s | %d: %s | %d (%.0f) | %d (%d) | %.0f | %.0f | %.0f | %.0f (%.0f) |" % (
             os.path.basename(f)[:-5], i["face_solver"], j["threads"]["openmp"], mem["cache"], j["steps"],
             len(j.get("events", [])), peaks or "-", i["factorizations"], i["seconds"]["factor"],
-            i.get("reached_stages", 0), i.get("reach_iterations", 0), i["seconds"]["newton"], j["wall_s"],
+            i.get("reached_stages", 0), i.get("reach_iterations", 0), i["seconds"]["newton"], i["seconds"]["solve"], j["wall_s"],
             mem["peak_rss_mb"], mem["estimate_mb"]))
     return "\n".join(lines) if any_run else ""
 

@@ -36,10 +36,10 @@ Eigen::SparseMatrix<double> gridMatrix(int n1, int n2, int n3) {
   A.setFromTriplets(t.begin(), t.end());
   return A;
 }
-// A 9 x 7 x 6 grid whose bottom layer k = 0 is the trailing block, as the contact
-// face is: grid index a -> (a + nt) mod n puts that layer last.
-Eigen::SparseMatrix<double> faceLastGrid() {
-  const int n1 = 9, n2 = 7, n3 = 6, nt = n1 * n2, n = n1 * n2 * n3, nb = n - nt;
+// An n1 x n2 x n3 grid (default 9 x 7 x 6) whose bottom layer k = 0 is the trailing
+// block, as the contact face is: grid index a -> (a + nt) mod n puts that layer last.
+Eigen::SparseMatrix<double> faceLastGrid(int n1 = 9, int n2 = 7, int n3 = 6) {
+  const int n = n1 * n2 * n3, nb = n - n1 * n2;
   Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> P(n);
   for (int a = 0; a < n; ++a) P.indices()[a] = (a + nb) % n;
   Eigen::SparseMatrix<double> A;
@@ -149,10 +149,7 @@ TEST(SchurFactor, SinglePrecisionFactorKeepsOnlyTheFloatValuesItSolvesWith) {
 // state, so concurrent runs (side by side in one process) must not interleave them.
 TEST(SchurFactor, ConcurrentFactorizationsGiveTheSameDigits) {
   const int n1 = 16, n2 = 12, n3 = 10, nt = n1 * n2, n = n1 * n2 * n3, nb = n - nt;
-  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> P(n);
-  for (int a = 0; a < n; ++a) P.indices()[a] = (a + nb) % n;
-  Eigen::SparseMatrix<double> A;
-  A = gridMatrix(n1, n2, n3).twistedBy(P);
+  const Eigen::SparseMatrix<double> A = faceLastGrid(n1, n2, n3);
   const Eigen::VectorXd r = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0);
   auto solve = [&] {
     SchurFactor f;
@@ -170,16 +167,13 @@ TEST(SchurFactor, ConcurrentFactorizationsGiveTheSameDigits) {
   }
 }
 
-// The sweeps shared among threads: on a grid large enough that the cut has many
+// The sweeps shared among threads: on a grid large enough to be shared, whose cut has many
 // subtree tasks and top panels of several row blocks, condense and expand give the
 // same bits on 1, 2 and 3 threads, in double and single precision, and the double
 // ones match an independent sparse solve of A_bb.
 TEST(SchurFactor, SweepsGiveTheSameDigitsOnAnyThreadCount) {
-  const int n1 = 26, n2 = 22, n3 = 14, nt = n1 * n2, n = n1 * n2 * n3, nb = n - nt;
-  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> P(n);
-  for (int a = 0; a < n; ++a) P.indices()[a] = (a + nb) % n;
-  Eigen::SparseMatrix<double> A;
-  A = gridMatrix(n1, n2, n3).twistedBy(P);
+  const int n1 = 48, n2 = 40, n3 = 20, nt = n1 * n2, n = n1 * n2 * n3, nb = n - nt;
+  const Eigen::SparseMatrix<double> A = faceLastGrid(n1, n2, n3);
   const Eigen::VectorXd r = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0).array().sin();
   const Eigen::VectorXd xt = Eigen::VectorXd::LinSpaced(nt, 0.5, -0.3).array().cos();
   const int threads0 = omp_get_max_threads();
@@ -187,6 +181,7 @@ TEST(SchurFactor, SweepsGiveTheSameDigitsOnAnyThreadCount) {
     SchurFactor sf;
     sf.setSinglePrecision(single);
     ASSERT_TRUE(sf.compute(A, nb));
+    ASSERT_TRUE(sf.sweeps().parallel());  // (large enough to be shared)
     EXPECT_GE(sf.sweeps().tasks(), 8);
     EXPECT_LT(sf.sweeps().topShare(), 0.9);
     std::vector<Eigen::VectorXd> g(3), x(3);
