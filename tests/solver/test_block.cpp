@@ -346,26 +346,32 @@ TEST(ImplicitIntegrator, TheHodlrFaceMethodAgreesWithTheDenseOne) {
 
 // A stage whose rung has no factorization (the cache is full) is solved with a
 // neighbour rung's by the accelerated defect correction, whose fixed point is the
-// stage's own solution: the first bulk slip as with every rung factorized, and each
-// reached stage in at most 8 iterations on average (a neighbour rung is a ratio 2 in
-// A's stiff part, two rungs 4). At tol 1e-4: at 1e-3 this block's time error is 1.2e-3
-// of the peak, and a reached step's error filter, with the neighbour's matrix, changes
-// the step sequence at that level; at 1e-4 the peaks agree to 5e-5.
+// stage's own solution: the first bulk slip as with every rung factorized, and (at tol
+// 1e-4) each reached stage in at most 8 iterations on average (a neighbour rung is a
+// ratio 2 in A's stiff part, two rungs 4; measured 4.7). A reached step's error filter,
+// with the neighbour's matrix, changes the step sequence, so the runs differ by the time
+// error; they are compared at tol 2.5e-5, where it is 3e-5 of U and 1.2e-5 of the peak
+// (against tol 1.25e-5; at 1e-4 it is 3.6e-4 of U, above the bound here).
 TEST(ImplicitIntegrator, AStageReachedFromANeighbourRungConvergesToItsOwnSolution) {
   ImplicitOptions every, reached, cut;
   for (ImplicitOptions* io : {&every, &reached, &cut}) {
     io->face_solver = "dense";
-    io->tol = 1e-4;
+    io->tol = 2.5e-5;
   }
+  every.cache = 400;  // (more than the rungs it visits)
   reached.cache = cut.cache = 3;
   reached.reach = 2;
   cut.reach = 0;
+  ImplicitOptions coarse = reached;
+  coarse.tol = 1e-4;
+  const FirstSlip q = firstSlipOfACoarseBlock(coarse);
+  EXPECT_GT(q.stats.reached_stages, q.stats.stages / 10);
+  EXPECT_LE(q.stats.reach_iterations, 8 * (q.stats.reached_stages + q.stats.reach_fallbacks));
   const FirstSlip e = firstSlipOfACoarseBlock(every), r = firstSlipOfACoarseBlock(reached),
                   c = firstSlipOfACoarseBlock(cut);
   EXPECT_EQ(e.stats.reached_stages, 0);
   EXPECT_EQ(c.stats.reached_stages, 0);
-  EXPECT_GT(r.stats.reached_stages, r.stats.stages / 10);
-  EXPECT_LE(r.stats.reach_iterations, 8 * (r.stats.reached_stages + r.stats.reach_fallbacks));
+  EXPECT_GT(r.stats.reached_stages, r.stats.stages / 20);  // (8% measured)
   EXPECT_NEAR(r.peak, e.peak, 2e-4 * e.peak);
   EXPECT_NEAR(r.U, e.U, 2e-4 * e.U);
   EXPECT_NEAR(c.peak, e.peak, 2e-4 * e.peak);
