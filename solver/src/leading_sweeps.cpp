@@ -109,82 +109,104 @@ Supernodes<T> supernodesOf(const cholmod_factor* L, const T* x) {
           static_cast<const int*>(L->s), x, int(L->nsuper)};
 }
 
-LeadingSweeps::LeadingSweeps(const cholmod_factor* L, int nb) : nb_(nb) {
-  const Supernodes<double> sn = supernodesOf<double>(L, nullptr);
-  const int n = int(L->n);
-  int nlead = 0;
-  while (nlead < sn.n && sn.leading(nlead, nb)) ++nlead;
+namespace {
+constexpr int kTop = -2;  // a supernode's task: the top
+
+// The forest of the leading supernodes: a supernode's parent holds the first row below
+// its columns; the one that straddles the boundary (in the top from the start), and
+// any whose parent is it or trailing, are roots. w: a supernode's flops in a sweep,
+// W: its subtree's.
+struct Forest {
+  std::vector<int> parent, task;  // task: -1 unassigned, kTop
+  std::vector<double> w, W;
+  std::vector<std::vector<int>> children;
+  double total = 0;
+};
+
+Forest forestOf(const Supernodes<double>& sn, int nlead, int nb, int n) {
   std::vector<int> owner(std::size_t(n), -1);  // column -> its supernode
   for (int k = 0; k < sn.n; ++k)
     for (int j = sn.super[k]; j < sn.super[k + 1]; ++j) owner[j] = k;
-
-  // The forest: a supernode's parent holds the first row below its columns; the one
-  // that straddles the boundary, and any whose parent is it or trailing, are roots.
-  std::vector<int> parent(std::size_t(nlead), -1);
-  std::vector<double> w(static_cast<std::size_t>(nlead)), W(static_cast<std::size_t>(nlead), 0.0);
-  std::vector<std::vector<int>> children(static_cast<std::size_t>(nlead));
-  std::vector<int> task(std::size_t(nlead), -1);  // -2: top
-  double total = 0;
+  Forest f;
+  const auto m = static_cast<std::size_t>(nlead);
+  f.parent.assign(m, -1);
+  f.task.assign(m, -1);
+  f.w.assign(m, 0.0);
+  f.W.assign(m, 0.0);
+  f.children.resize(m);
   for (int k = 0; k < nlead; ++k) {
     const LeadingPanel<double> P = sn.panel(k, nb);
-    w[k] = double(P.nc) * double(P.nc + 2 * P.m);
-    total += w[k];
+    f.w[k] = double(P.nc) * double(P.nc + 2 * P.m);
+    f.total += f.w[k];
     if (sn.super[k + 1] > nb) {
-      task[k] = -2;
+      f.task[k] = kTop;
       continue;
     }
     if (P.m == 0) continue;
     const int p = owner[*std::min_element(P.rows, P.rows + P.m)];
     if (p < nlead && sn.super[p + 1] <= nb) {
-      parent[k] = p;
-      children[p].push_back(k);
+      f.parent[k] = p;
+      f.children[p].push_back(k);
     }
   }
   for (int k = 0; k < nlead; ++k) {  // (a parent comes after its children)
-    W[k] += w[k];
-    if (parent[k] >= 0) W[parent[k]] += W[k];
+    f.W[k] += f.w[k];
+    if (f.parent[k] >= 0) f.W[f.parent[k]] += f.W[k];
   }
+  return f;
+}
 
-  // Split the heaviest subtree (its root to the top) until each is at most the grain.
+// Splits the heaviest subtree (its root to the top) until each holds at most the
+// grain, then deals the subtrees, heaviest first, to the lightest of kTasks tasks; the
+// rest of each subtree follows its root.
+void cut(Forest& f) {
+  const int nlead = int(f.w.size());
   std::priority_queue<std::pair<double, int>> heavy;  // (weight, -root)
-  std::vector<int> roots;
+  std::vector<int> roots;                             // heaviest first
   for (int k = 0; k < nlead; ++k)
-    if (parent[k] < 0 && task[k] != -2) heavy.push({W[k], -k});
+    if (f.parent[k] < 0 && f.task[k] != kTop) heavy.push({f.W[k], -k});
   while (!heavy.empty()) {
     const int r = -heavy.top().second;
-    const bool split = W[r] > kGrain * total && !children[r].empty();
     heavy.pop();
-    if (!split) {
+    if (f.W[r] <= kGrain * f.total || f.children[r].empty()) {
       roots.push_back(r);
       continue;
     }
-    task[r] = -2;
-    for (int c : children[r]) heavy.push({W[c], -c});
+    f.task[r] = kTop;
+    for (int c : f.children[r]) heavy.push({f.W[c], -c});
   }
-  // Deal the subtrees (taken heaviest first) to the lightest task.
   std::vector<double> load(kTasks, 0.0);
   for (int r : roots) {
     const int b = int(std::min_element(load.begin(), load.end()) - load.begin());
-    load[b] += W[r];
-    task[r] = b;
+    load[b] += f.W[r];
+    f.task[r] = b;
   }
   for (int k = nlead; k-- > 0;)
-    if (task[k] == -1) task[k] = task[parent[k]];  // (a root has its task already)
+    if (f.task[k] == -1) f.task[k] = f.task[f.parent[k]];  // (a root has its task already)
+}
+}  // namespace
 
+LeadingSweeps::LeadingSweeps(const cholmod_factor* L, int nb) : nb_(nb) {
+  const Supernodes<double> sn = supernodesOf<double>(L, nullptr);
+  const int n = int(L->n);
+  int nlead = 0;
+  while (nlead < sn.n && sn.leading(nlead, nb)) ++nlead;
+  Forest f = forestOf(sn, nlead, nb, n);
+  cut(f);
   std::vector<std::vector<int>> tasks(kTasks);
   double top = 0;
   for (int k = 0; k < nlead; ++k) {
-    if (task[k] == -2) {
+    if (f.task[k] == kTop) {
       top_.push_back(k);
-      top += w[k];
+      top += f.w[k];
     } else {
-      tasks[task[k]].push_back(k);
+      tasks[f.task[k]].push_back(k);
     }
   }
   for (auto& t : tasks)
     if (!t.empty()) tasks_.push_back(std::move(t));
-  top_share_ = total > 0 ? top / total : 0.0;
-  parallel_ = total >= kParallelFlops;
+  top_share_ = f.total > 0 ? top / f.total : 0.0;
+  parallel_ = f.total >= kParallelFlops;
 
   // The rows the tasks send to: the top's leading columns and the trailing block.
   slot_.assign(std::size_t(n), -1);
