@@ -77,14 +77,14 @@ class TerminalObserver : public RunObserver {
     const double eta = u_max_ > 0 ? el * (u_max_ - s.U) / std::max(s.U - p.U0, 1e-300) : -1;
     const std::string mu = a.muM() ? std::to_string(*a.muM()).substr(0, 6) : "-";
     const std::string left = eta >= 0 ? std::to_string(int(eta)) + " s" : "-";
+    const double rate = (steps - p.steps0) / el;  // (fine meshes take seconds a step: one decimal below 10)
+    const int decimals = rate < 10 ? 1 : 0;
     if (tty_)
-      std::fprintf(stderr, "\r  %sU/L %.3e  cycles %d  mu_M %s  F_T/F_N %.4f  S~ %.3f  %.0f steps/s  ETA %s   ",
-                   tag(mesh), s.U / L_, a.cycles(), mu.c_str(), s.FT_FN, s.S_tilde, (steps - p.steps0) / el,
-                   left.c_str());
+      std::fprintf(stderr, "\r  %sU/L %.3e  cycles %d  mu_M %s  F_T/F_N %.4f  S~ %.3f  %.*f steps/s  ETA %s   ",
+                   tag(mesh), s.U / L_, a.cycles(), mu.c_str(), s.FT_FN, s.S_tilde, decimals, rate, left.c_str());
     else
-      logLine("groove simulate: %sU/L %.3e, cycles %d, mu_M %s, F_T/F_N %.4f, S~ %.3f, %.0f steps/s, ETA %s",
-              tag(mesh), s.U / L_, a.cycles(), mu.c_str(), s.FT_FN, s.S_tilde, (steps - p.steps0) / el,
-              left.c_str());
+      logLine("groove simulate: %sU/L %.3e, cycles %d, mu_M %s, F_T/F_N %.4f, S~ %.3f, %.*f steps/s, ETA %s",
+              tag(mesh), s.U / L_, a.cycles(), mu.c_str(), s.FT_FN, s.S_tilde, decimals, rate, left.c_str());
     drew_ = tty_;
   }
   bool stopRequested() const override { return signals_ && StopSignals::received() != 0; }
