@@ -32,16 +32,29 @@ void gemv(const char* trans, int m, int n, float alpha, const float* a, int lda,
   sgemv_(trans, &m, &n, &alpha, a, &lda, x, &one, &beta, y, &one, 1);
 }
 
+// The top's panels are the separators nearest the face, few but the larger part of
+// the flops: their products with the rows below are cut into blocks of kRows rows,
+// shared among threads (a fixed cut: the same digits on any thread count). A task's
+// panels take their product in one block.
+constexpr int kRows = 256;
+
 // One supernode of the forward sweep: x_k <- L_kk^-1 x_k, and t = L_rk x_k, what
-// its rows below are to lose.
+// its rows below are to lose, in blocks of `rows` rows (side by side if `parallel`).
 template <class T>
-void forwardPanel(const LeadingPanel<T>& P, T* x, std::vector<T>& t) {
+void forwardPanel(const LeadingPanel<T>& P, T* x, std::vector<T>& t, int rows, bool parallel) {
   kernels::lowerSolve(P.nc, P.Ld, P.nsrow, x + P.k1);
   t.resize(std::size_t(P.m));
-  if (P.m > 0) gemv("N", P.m, P.nc, T(1), P.Ld + P.nc, P.nsrow, x + P.k1, T(0), t.data());
+  const int nblock = (P.m + rows - 1) / rows;
+  const unsigned csr = callerMode();
+#pragma omp parallel for schedule(static) if (parallel && nblock > 1)
+  for (int c = 0; c < nblock; ++c) {
+    const CallerMode mode(csr);
+    const int r0 = c * rows, mr = std::min(rows, P.m - r0);
+    gemv("N", mr, P.nc, T(1), P.Ld + P.nc + r0, P.nsrow, x + P.k1, T(0), t.data() + r0);
+  }
 }
 
-// One supernode of the back sweep, its rows below final: x_k <- L_kk^-T (x_k - L_rk^T x_r).
+// One supernode of a task's back sweep, its rows below final: x_k <- L_kk^-T (x_k - L_rk^T x_r).
 template <class T>
 void backPanel(const LeadingPanel<T>& P, T* x, std::vector<T>& t) {
   if (P.m > 0) {
@@ -52,31 +65,11 @@ void backPanel(const LeadingPanel<T>& P, T* x, std::vector<T>& t) {
   kernels::lowerTransposedSolve(P.nc, P.Ld, P.nsrow, x + P.k1);
 }
 
-// The top's panels are the separators nearest the face, few but the larger part of
-// the flops: their products with the rows below are cut into blocks of kRows rows,
-// shared among threads (a fixed cut: the same digits on any thread count).
-constexpr int kRows = 256;
-int rowBlocks(int m) { return (m + kRows - 1) / kRows; }
-
-template <class T>
-void forwardTopPanel(const LeadingPanel<T>& P, T* x, std::vector<T>& t, bool parallel) {
-  kernels::lowerSolve(P.nc, P.Ld, P.nsrow, x + P.k1);
-  t.resize(std::size_t(P.m));
-  const int nblock = rowBlocks(P.m);
-  const unsigned csr = callerMode();
-#pragma omp parallel for schedule(static) if (parallel && nblock > 1)
-  for (int c = 0; c < nblock; ++c) {
-    const CallerMode mode(csr);
-    const int r0 = c * kRows, mr = std::min(kRows, P.m - r0);
-    gemv("N", mr, P.nc, T(1), P.Ld + P.nc + r0, P.nsrow, x + P.k1, T(0), t.data() + r0);
-  }
-  for (int q = 0; q < P.m; ++q) x[P.rows[q]] -= t[q];
-}
-
-// x_k -= L_rk^T x_r as one partial sum per block of rows, added in block order.
+// A top panel's back sweep: x_k -= L_rk^T x_r as one partial sum per block of kRows
+// rows, added in block order.
 template <class T>
 void backTopPanel(const LeadingPanel<T>& P, T* x, std::vector<T>& t, std::vector<T>& part, bool parallel) {
-  const int nblock = rowBlocks(P.m);
+  const int nblock = (P.m + kRows - 1) / kRows;
   t.resize(std::size_t(P.m));
   for (int i = 0; i < P.m; ++i) t[i] = x[P.rows[i]];
   part.assign(std::size_t(nblock) * std::size_t(P.nc), T(0));
@@ -231,7 +224,7 @@ void LeadingSweeps::forward(const Supernodes<T>& sn, T* x) const {
     T* mine = sent.data() + std::size_t(i) * std::size_t(ns);
     for (int k : tasks_[i]) {
       const LeadingPanel<T> P = sn.panel(k, nb_);
-      forwardPanel(P, x, t);
+      forwardPanel(P, x, t, std::max(P.m, 1), false);
       for (int q = 0; q < P.m; ++q) {
         const int r = P.rows[q], e = slot_[r];
         if (e < 0)
@@ -246,7 +239,11 @@ void LeadingSweeps::forward(const Supernodes<T>& sn, T* x) const {
     for (int e = 0; e < ns; ++e) x[slot_row_[e]] -= theirs[e];
   }
   std::vector<T> t;
-  for (int k : top_) forwardTopPanel(sn.panel(k, nb_), x, t, parallel_);
+  for (int k : top_) {
+    const LeadingPanel<T> P = sn.panel(k, nb_);
+    forwardPanel(P, x, t, kRows, parallel_);
+    for (int q = 0; q < P.m; ++q) x[P.rows[q]] -= t[q];
+  }
 }
 
 template <class T>

@@ -152,7 +152,7 @@ class ImplicitIntegrator : public Integrator {
   /// with the factorization F: exact when F is A(d)'s, else one defect correction.
   bool solveStage(detail::CachedFactor& F, double d, const Eigen::VectorXd& qbase,
                   const Eigen::VectorXd& vbase, const Eigen::VectorXd& Kqbase, double ts, Stage& out);
-  enum class Reach { Converged, NewtonFailed, Stalled };
+  enum class Reach { Converged, Stalled };
   Reach reachStage(detail::CachedFactor& F, int rung, double d, const Eigen::VectorXd& qbase,
                    const Eigen::VectorXd& vbase, const Eigen::VectorXd& Kqbase, double ts, Stage& out);
   long reachSpent(int rung) const;  // passes since the rung was last factorized
