@@ -3,6 +3,7 @@
 #include <dlfcn.h>
 
 #include <algorithm>
+#include <utility>
 #include <limits>
 
 extern "C" {
@@ -71,15 +72,36 @@ void symv(const Eigen::MatrixXd& A, const Eigen::VectorXd& x, Eigen::VectorXd& y
   dsymv_("L", &n, &alpha, A.data(), &n, x.data(), &one, &beta, y.data(), &one, 1);
 }
 
-Eigen::MatrixXd gram(const Eigen::MatrixXd& L) {
-  const int n = int(L.rows()), k = int(L.cols());
-  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(n, n);
-  if (n == 0 || k == 0) return S;
+// S = L L^T by block columns: the columns j0 .. j0 + b - 1 of S on and below the
+// diagonal are one product of L's rows from j0 on with L's rows j0 .. j0 + b - 1,
+// over the columns up to j0 + b, past which those rows of a lower triangle are zero:
+// a third of the flops of a rank update that does not know L is triangular. The cut
+// is by size only and each block column one single-threaded BLAS call, so any
+// thread count gives the same digits.
+Eigen::MatrixXd triangularGram(const Eigen::MatrixXd& L) {
+  constexpr int kGramBlock = 256, kParallel = 512;
+  const int n = int(L.rows());
+  Eigen::MatrixXd S(n, n);
+  if (n == 0) return S;
   singleThreadedBlas();
-  const double alpha = 1.0, beta = 0.0;
-  dsyrk_("L", "N", &n, &k, &alpha, L.data(), &n, &beta, S.data(), &n, 1, 1);
-  for (int j = 0; j < n; ++j)  // the upper triangle from the lower
-    for (int i = j + 1; i < n; ++i) S(j, i) = S(i, j);
+  const int blocks = (n + kGramBlock - 1) / kGramBlock;
+  std::vector<std::pair<double, int>> tasks;  // (flops, j0), the costliest first
+  for (int j = 0; j < blocks; ++j) {
+    const int j0 = j * kGramBlock;
+    tasks.emplace_back(double(n - j0) * std::min(j0 + kGramBlock, n), j0);
+  }
+  std::stable_sort(tasks.begin(), tasks.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+  const unsigned csr = callerMode();
+  const double one = 1.0, zero = 0.0;
+#pragma omp parallel for schedule(dynamic, 1) if (n >= kParallel)
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    const CallerMode mode(csr);
+    const int j0 = tasks[t].second, bj = std::min(kGramBlock, n - j0), k = j0 + bj, m = n - j0;
+    double* Sj = S.data() + j0 + std::size_t(j0) * n;
+    dgemm_("N", "T", &m, &bj, &k, &one, L.data() + j0, &n, L.data() + j0, &n, &zero, Sj, &n, 1, 1);
+    for (int c = 0; c < bj; ++c)  // the upper triangle from the lower (strictly above the block)
+      for (int r = c + 1; r < m; ++r) S(j0 + c, j0 + r) = S(j0 + r, j0 + c);
+  }
   return S;
 }
 

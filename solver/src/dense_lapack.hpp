@@ -23,9 +23,11 @@ void gemv(const Eigen::MatrixXd& A, const Eigen::VectorXd& x, Eigen::VectorXd& y
 // of gemv, which is what a matrix-vector product of this size costs.
 void symv(const Eigen::MatrixXd& A, const Eigen::VectorXd& x, Eigen::VectorXd& y);
 
-// L L^T, both triangles (dsyrk): the Schur complement from its factor, where
-// Eigen's rank update (SSE2) was a fifth of a large mesh's start-up.
-Eigen::MatrixXd gram(const Eigen::MatrixXd& L);
+// L L^T, both triangles, for a lower-triangular L: the Schur complement from its
+// factor. Through BLAS (Eigen's rank update, SSE2, was a fifth of a large mesh's
+// start-up), a third of a rank update's flops, shared among threads with the same
+// digits on any thread count.
+Eigen::MatrixXd triangularGram(const Eigen::MatrixXd& L);
 
 // C = alpha op(A) op(B) + beta C (dgemm, sgemm; dgemv, sgemv for one column),
 // op = transpose where `ta` / `tb`.

@@ -181,7 +181,7 @@ bool SchurFactor::compute(const Eigen::SparseMatrix<double>& A, int nb, const Sc
       }
   }
   // Trailing rows are ordered as given, so S is in the caller's t order.
-  S_ = gram(Ltt);
+  S_ = triangularGram(Ltt);
   if (single_) setSinglePrecision(true);
   return true;
 }

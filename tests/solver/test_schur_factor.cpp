@@ -272,6 +272,28 @@ TEST(DenseLU, BlockedLUIsAccurateAndTheSameOnAnyThreadCount) {
   EXPECT_LT((Kx[0] - A * v).norm(), 1e-13 * (A * v).norm());
 }
 
+// S = L L^T from the Schur factor's trailing block: blocks of 256 rows, the last one
+// partial (700 = 2 x 256 + 188), against Eigen's product, exactly symmetric, and the
+// same to the bit on 1, 2 and 3 threads.
+TEST(DenseKernels, TriangularGramMatchesEigenAndIsTheSameOnAnyThreadCount) {
+  const int n = 700;
+  Eigen::MatrixXd L = Eigen::MatrixXd::Zero(n, n);
+  for (int j = 0; j < n; ++j)
+    for (int i = j; i < n; ++i) L(i, j) = std::sin(0.7 * i + 1.3 * j) + (i == j ? 2.0 : 0.0);
+  const Eigen::MatrixXd S_ref = L * L.transpose();
+  const int saved = omp_get_max_threads();
+  std::vector<Eigen::MatrixXd> S;
+  for (int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    S.push_back(groove::detail::triangularGram(L));
+  }
+  omp_set_num_threads(saved);
+  EXPECT_LT((S[0] - S_ref).norm(), 1e-14 * S_ref.norm());
+  EXPECT_TRUE(S[0] == S[0].transpose());
+  for (int t = 1; t < 3; ++t) EXPECT_TRUE(S[t] == S[0]) << t + 1 << " threads";
+  EXPECT_EQ(groove::detail::triangularGram(Eigen::MatrixXd(0, 0)).size(), 0);
+}
+
 // The integrator's fused products with K and C (one pass over their shared pattern)
 // against Eigen's own products, and the pattern check that guards them.
 // The sweeps' own triangular solves against Eigen's, in both precisions, on a
