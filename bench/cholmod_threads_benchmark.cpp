@@ -1,0 +1,98 @@
+// Benchmark: what threaded BLAS inside CHOLMOD would give. The iteration matrix of
+// the z-graded flat block (half model), ordered as groove orders it (the bulk by
+// AMD, the contact face last), factorized by CHOLMOD (supernodal)
+// with OpenBLAS on 1 and on 2 threads, one after the other, and whether the solves
+// agree to the bit. groove keeps OpenBLAS on one thread, since its threaded kernels
+// (dgemm with long inner dimensions, dpotrf, dtrsm) round otherwise.
+//   OMP_THREAD_LIMIT=2 ./build/bench/cholmod_threads_benchmark [H/dx ...]
+#include <dlfcn.h>
+
+#include <cholmod.h>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+
+#include "bench_util.hpp"
+#include "iteration_matrix.hpp"
+#include "z_graded_block.hpp"
+
+using namespace groove;
+using SpMat = Eigen::SparseMatrix<double>;
+
+int main(int argc, char** argv) {
+  using SetThreads = void (*)(int);
+  auto setThreads = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+  if (!setThreads) {
+    std::printf("not OpenBLAS: nothing to measure\n");
+    return 0;
+  }
+  std::printf("%5s %7s %5s | %9s %9s %7s %s\n", "H/dx", "n", "n_t", "1 thr s", "2 thr s", "ratio", "solves 1 vs 2");
+  for (int div : divisions(argc, argv, {16, 24})) {
+    const BlockModel b = zGradedFlatBlock(div);
+    const int n = b.numDofs();
+    const SpMat A = iterationMatrix(b);
+    std::vector<char> face(n, 0);
+    for (int node : b.contact().nodes)
+      for (int k = 0; k < 3; ++k) face[3 * node + k] = 1;
+    std::vector<int> map(n, -1);
+    int nb = 0, nt = 0;
+    for (int i = 0; i < n; ++i)
+      if (b.constraintMask()[i] == DofConstraint::Free && !face[i]) map[i] = nb++;
+    for (int i = 0; i < n; ++i)
+      if (b.constraintMask()[i] == DofConstraint::Free && face[i]) map[i] = nb + nt++;
+    SpMat lower = sub(A, map, nb + nt, map, nb + nt).triangularView<Eigen::Lower>();
+    lower.makeCompressed();
+    auto view = [](SpMat& M) {
+      cholmod_sparse c{};
+      c.nrow = c.ncol = std::size_t(M.rows());
+      c.nzmax = std::size_t(M.nonZeros());
+      c.p = M.outerIndexPtr();
+      c.i = M.innerIndexPtr();
+      c.x = M.valuePtr();
+      c.stype = -1;
+      c.itype = CHOLMOD_INT;
+      c.xtype = CHOLMOD_REAL;
+      c.dtype = CHOLMOD_DOUBLE;
+      c.sorted = c.packed = 1;
+      return c;
+    };
+    // As groove orders it: the bulk block by AMD, the contact face last.
+    cholmod_common c;
+    cholmod_start(&c);
+    c.nmethods = 1;
+    c.method[0].ordering = CHOLMOD_AMD;
+    SpMat Abb = lower.topLeftCorner(nb, nb);
+    Abb.makeCompressed();
+    cholmod_sparse cb = view(Abb);
+    cholmod_factor* Lb = cholmod_analyze(&cb, &c);
+    std::vector<int> perm(static_cast<int*>(Lb->Perm), static_cast<int*>(Lb->Perm) + nb);
+    cholmod_free_factor(&Lb, &c);
+    for (int i = nb; i < nb + nt; ++i) perm.push_back(i);
+    cholmod_sparse cs = view(lower);
+    const Eigen::VectorXd r = Eigen::VectorXd::Random(nb + nt);
+    Eigen::VectorXd x[2];
+    double sec[2];
+    for (int t : {1, 2}) {
+      setThreads(t);
+      cholmod_factor* L = cholmod_analyze_p(&cs, perm.data(), nullptr, 0, &c);
+      const auto t0 = std::chrono::steady_clock::now();
+      cholmod_factorize(&cs, L, &c);
+      sec[t - 1] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      cholmod_dense* B = cholmod_allocate_dense(nb + nt, 1, nb + nt, CHOLMOD_REAL, &c);
+      std::copy(r.data(), r.data() + nb + nt, static_cast<double*>(B->x));
+      cholmod_dense* X = cholmod_solve(CHOLMOD_A, L, B, &c);
+      x[t - 1] = Eigen::Map<Eigen::VectorXd>(static_cast<double*>(X->x), nb + nt);
+      cholmod_free_dense(&X, &c);
+      cholmod_free_dense(&B, &c);
+      cholmod_free_factor(&L, &c);
+    }
+    cholmod_finish(&c);
+    setThreads(1);
+    const double diff = (x[0] - x[1]).lpNorm<Eigen::Infinity>() / x[0].lpNorm<Eigen::Infinity>();
+    std::printf("%5d %7d %5d | %9.2f %9.2f %7.2f %s (%.1e)\n", div, nb + nt, nt, sec[0], sec[1], sec[0] / sec[1],
+                diff == 0 ? "same" : "DIFFERENT", diff);
+  }
+}
