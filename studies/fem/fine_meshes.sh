@@ -12,6 +12,10 @@
 #   threads z-graded H/THREADS_N (default 32), hodlr, the first THREADS_STEPS (1,000)
 #           steps on 1 and on 2 threads, one after the other (nothing beside them),
 #           and whether their traces agree to the bit
+#   growth  z-graded H/N for N in GROWTH_LEVELS (default "12 16 24 32"), hodlr, one
+#           thread, the first GROWTH_STEPS (1,000) steps, one after the other: the cost
+#           per step against the face size, with fitted exponents (H/32 at 1 thread is
+#           the threads part's run: the same command)
 # Every run checkpoints; the script started again skips finished runs and resumes the
 # others from their checkpoints. Writes OUT/*.json (and the run files in OUT/runs/,
 # which the measured record leaves out) and OUT/summary.md.
@@ -79,7 +83,17 @@ same = all(np.array_equal(a[k][:], b[k][:]) for k in a)
 print("traces on 1 and 2 threads: " + ("the same to the bit" if same else "DIFFERENT"), "(%d samples)" % len(a["t"]))
 PY
       cat "$OUT/threads_h${n}_digits.txt" ;;
-    *) echo "fine_meshes: unknown part '$part' (plans reach h24 h32 h48 threads)" >&2; exit 2 ;;
+    growth)
+      steps="${GROWTH_STEPS:-1000}"
+      for n in ${GROWTH_LEVELS:-12 16 24 32}; do
+        if [ "$n" = "${THREADS_N:-32}" ] && [ "$steps" = "${THREADS_STEPS:-1000}" ] && [ -s "$OUT/threads_h${n}_t1.json" ]; then
+          cp "$OUT/threads_h${n}_t1.json" "$OUT/growth_h$n.json"
+          continue
+        fi
+        run "growth_h$n" 1 "${MESH[@]}" --dx "$(dx "$n")" --max-steps "$steps" --memory-limit 12000 \
+          --face-solver hodlr --threads 1
+      done ;;
+    *) echo "fine_meshes: unknown part '$part' (plans reach h24 h32 h48 threads growth)" >&2; exit 2 ;;
   esac
 done
 rm -f "$OUT/runs/plan.h5"

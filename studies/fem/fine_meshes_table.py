@@ -3,6 +3,7 @@
   fine_meshes_table.py OUT"""
 import glob
 import json
+import math
 import os
 import re
 import sys
@@ -52,9 +53,45 @@ def runs(out):
     return "\n".join(lines) if any_run else ""
 
 
+def face_unknowns(div):
+    """n_t of the half model's contact face at dx = H/div (L = 4H, half width H/2): three
+    dofs a node, less u_y on the symmetry plane."""
+    nx, ny = 4 * div + 1, div // 2 + 1
+    return 3 * nx * ny - nx
+
+
+def fit(xs, ys):
+    """The least-squares exponent of y = c x^p."""
+    lx, ly = [math.log(x) for x in xs], [math.log(y) for y in ys]
+    mx, my = sum(lx) / len(lx), sum(ly) / len(ly)
+    return sum((a - mx) * (b - my) for a, b in zip(lx, ly)) / sum((a - mx) ** 2 for a in lx)
+
+
+def growth(out):
+    rows = []
+    for f in glob.glob(os.path.join(out, "growth_h*.json")):
+        div = int(re.match(r"growth_h(\d+)\.json", os.path.basename(f)).group(1))
+        j = json.load(open(f))
+        i, s = j["implicit"], j["implicit"]["seconds"]
+        steps = i["accepted"]
+        rows.append((face_unknowns(div), div, steps, j["wall_s"] / steps, i["factorizations"],
+                     s["factor"] / max(i["factorizations"], 1), (s["step"] - s["factor"]) / steps, j["wall_s"]))
+    if len(rows) < 2:
+        return ""
+    rows.sort()
+    lines = ["| mesh | face unknowns n_t | steps | factorizations | wall s / step | s / factorization | "
+             "s / step besides factorizations | wall s |", "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append("| `H/%d` | %d | %d | %d | %.3f | %.2f | %.4f | %.0f |" % (r[1], r[0], r[2], r[4], r[3], r[5], r[6], r[7]))
+    n = [r[0] for r in rows]
+    lines.append("| fitted exponent of n_t | | | | %.2f | %.2f | %.2f | |" % (
+        fit(n, [r[3] for r in rows]), fit(n, [r[5] for r in rows]), fit(n, [r[6] for r in rows])))
+    return "\n".join(lines)
+
+
 def main():
     out = sys.argv[1]
-    for title, table in (("Memory plans", plans(out)), ("Runs", runs(out))):
+    for title, table in (("Memory plans", plans(out)), ("Runs", runs(out)), ("Growth", growth(out))):
         if table:
             print("### %s\n\n%s\n" % (title, table))
 
