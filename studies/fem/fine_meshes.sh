@@ -29,7 +29,8 @@ version="$("$GROOVE" --version | awk '{print $2}')"
 OUT="${1:-$ROOT/studies/fem/measured/fine-meshes-$version}"
 mkdir -p "$OUT"
 MESH=(--phi 0 --uniform-y --grading 1.2 --dx-max 0.25)
-dx() { python3 -c "print(repr(1.0 / $1))"; }
+PY="${PYTHON:-/usr/bin/python3}"  # (Debian's, with h5py: install-deps)
+dx() { "$PY" -c "print(repr(1.0 / $1))"; }
 
 # run NAME THREADS ARGS...: one simulate into OUT/NAME.{h5,json}, resumed if it was cut
 run() {
@@ -76,7 +77,7 @@ for part in $PARTS; do
         run "threads_h${n}_t$t" $t "${MESH[@]}" --dx "$(dx "$n")" --max-steps "$steps" --memory-limit 12000 \
           --face-solver hodlr --threads $t
       done
-      python3 - "$OUT/runs/threads_h${n}_t1.h5" "$OUT/runs/threads_h${n}_t2.h5" > "$OUT/threads_h${n}_digits.txt" <<'PY'
+      "$PY" - "$OUT/runs/threads_h${n}_t1.h5" "$OUT/runs/threads_h${n}_t2.h5" > "$OUT/threads_h${n}_digits.txt" <<'PY'
 import sys, h5py, numpy as np
 a, b = (h5py.File(f, "r")["timeseries"] for f in sys.argv[1:3])
 same = all(np.array_equal(a[k][:], b[k][:]) for k in a)
@@ -97,4 +98,4 @@ PY
   esac
 done
 rm -f "$OUT/runs/plan.h5"
-python3 "$ROOT/studies/fem/fine_meshes_table.py" "$OUT" | tee "$OUT/summary.md"
+"$PY" "$ROOT/studies/fem/fine_meshes_table.py" "$OUT" | tee "$OUT/summary.md"
