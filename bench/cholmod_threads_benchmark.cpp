@@ -32,17 +32,9 @@ int main(int argc, char** argv) {
   std::printf("%5s %7s %5s | %9s %9s %7s %s\n", "H/dx", "n", "n_t", "1 thr s", "2 thr s", "ratio", "solves 1 vs 2");
   for (int div : divisions(argc, argv, {16, 24})) {
     const BlockModel b = zGradedFlatBlock(div);
-    const int n = b.numDofs();
     const SpMat A = iterationMatrix(b);
-    std::vector<char> face(n, 0);
-    for (int node : b.contact().nodes)
-      for (int k = 0; k < 3; ++k) face[3 * node + k] = 1;
-    std::vector<int> map(n, -1);
     int nb = 0, nt = 0;
-    for (int i = 0; i < n; ++i)
-      if (b.constraintMask()[i] == DofConstraint::Free && !face[i]) map[i] = nb++;
-    for (int i = 0; i < n; ++i)
-      if (b.constraintMask()[i] == DofConstraint::Free && face[i]) map[i] = nb + nt++;
+    const std::vector<int> map = faceLastOrder(b, nb, nt);
     SpMat lower = sub(A, map, nb + nt, map, nb + nt).triangularView<Eigen::Lower>();
     lower.makeCompressed();
     auto view = [](SpMat& M) {

@@ -34,16 +34,11 @@ int main(int argc, char** argv) {
     const BlockModel b = zGradedFlatBlock(div);
     const int n = b.numDofs();
     const SpMat A = iterationMatrix(b);
-    // bulk: free dofs off the face; face: the contact nodes' free dofs, last
-    std::vector<char> face(n, 0);
-    for (int node : b.contact().nodes)
-      for (int k = 0; k < 3; ++k) face[3 * node + k] = 1;
-    std::vector<int> bmap(n, -1), tmap(n, -1);
     int nb = 0, nt = 0;
+    const std::vector<int> tmap = faceLastOrder(b, nb, nt);
+    std::vector<int> bmap(n, -1);  // the bulk alone
     for (int i = 0; i < n; ++i)
-      if (b.constraintMask()[i] == DofConstraint::Free && !face[i]) bmap[i] = tmap[i] = nb++;
-    for (int i = 0; i < n; ++i)
-      if (b.constraintMask()[i] == DofConstraint::Free && face[i]) tmap[i] = nb + nt++;
+      if (tmap[i] >= 0 && tmap[i] < nb) bmap[i] = tmap[i];
     const SpMat Abb = sub(A, bmap, nb, bmap, nb), Aall = sub(A, tmap, nb + nt, tmap, nb + nt);
     const Eigen::VectorXd r = Eigen::VectorXd::Random(nb);
 

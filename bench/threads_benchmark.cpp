@@ -52,16 +52,8 @@ int main(int argc, char** argv) {
     const BlockModel b(generateMesh(g, mo), g, Material{}, Friction{}, Loading{});
     const int n = b.numDofs();
     const SpMat A = iterationMatrix(b);
-    // bulk first, then the contact face (as the integrator orders them); known dofs out
-    std::vector<char> face(n, 0);
-    for (int node : b.contact().nodes)
-      for (int k = 0; k < 3; ++k) face[3 * node + k] = 1;
-    std::vector<int> map(n, -1);
     int nb = 0, nt = 0;
-    for (int i = 0; i < n; ++i)
-      if (b.constraintMask()[i] == DofConstraint::Free && !face[i]) map[i] = nb++;
-    for (int i = 0; i < n; ++i)
-      if (b.constraintMask()[i] == DofConstraint::Free && face[i]) map[i] = nb + nt++;
+    const std::vector<int> map = faceLastOrder(b, nb, nt);
     detail::SchurFactor sf;
     sf.compute(detail::submatrix(A, map, nb + nt, map, nb + nt), nb);
     sf.setSinglePrecision(true);
