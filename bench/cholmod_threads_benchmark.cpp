@@ -1,9 +1,9 @@
 // Benchmark: what threaded BLAS inside CHOLMOD would give. The iteration matrix of
-// the z-graded flat block (half model), ordered as groove orders it (the bulk by
-// AMD, the contact face last), factorized by CHOLMOD (supernodal)
-// with OpenBLAS on 1 and on 2 threads, one after the other, and whether the solves
-// agree to the bit. groove keeps OpenBLAS on one thread, since its threaded kernels
-// (dgemm with long inner dimensions, dpotrf, dtrsm) round otherwise.
+// the z-graded flat block (half model), ordered as groove orders it (the bulk by AMD,
+// the contact face last), factorized by CHOLMOD (supernodal) with OpenBLAS on 1 and
+// on 2 threads, one after the other (medians of 3 on one symbolic analysis), and
+// whether the solves agree to the bit. groove keeps OpenBLAS on one thread, since its
+// threaded kernels (dgemm with long inner dimensions, dpotrf, dtrsm) round otherwise.
 //   OMP_THREAD_LIMIT=2 ./build/bench/cholmod_threads_benchmark [H/dx ...]
 #include <dlfcn.h>
 
@@ -64,23 +64,28 @@ int main(int argc, char** argv) {
     cholmod_free_factor(&Lb, &c);
     for (int i = nb; i < nb + nt; ++i) perm.push_back(i);
     cholmod_sparse cs = view(lower);
+    cholmod_factor* L = cholmod_analyze_p(&cs, perm.data(), nullptr, 0, &c);  // one analysis for all
+    cholmod_dense* B = cholmod_allocate_dense(nb + nt, 1, nb + nt, CHOLMOD_REAL, &c);
     const Eigen::VectorXd r = Eigen::VectorXd::Random(nb + nt);
+    std::copy(r.data(), r.data() + nb + nt, static_cast<double*>(B->x));
     Eigen::VectorXd x[2];
     double sec[2];
-    for (int t : {1, 2}) {
+    for (int t : {1, 2}) {  // the median of 3 factorizations, then a solve with the last
       setThreads(t);
-      cholmod_factor* L = cholmod_analyze_p(&cs, perm.data(), nullptr, 0, &c);
-      const auto t0 = std::chrono::steady_clock::now();
-      cholmod_factorize(&cs, L, &c);
-      sec[t - 1] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      cholmod_dense* B = cholmod_allocate_dense(nb + nt, 1, nb + nt, CHOLMOD_REAL, &c);
-      std::copy(r.data(), r.data() + nb + nt, static_cast<double*>(B->x));
+      std::vector<double> runs;
+      for (int rep = 0; rep < 3; ++rep) {
+        const auto t0 = std::chrono::steady_clock::now();
+        cholmod_factorize(&cs, L, &c);
+        runs.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      }
+      std::sort(runs.begin(), runs.end());
+      sec[t - 1] = runs[1];
       cholmod_dense* X = cholmod_solve(CHOLMOD_A, L, B, &c);
       x[t - 1] = Eigen::Map<Eigen::VectorXd>(static_cast<double*>(X->x), nb + nt);
       cholmod_free_dense(&X, &c);
-      cholmod_free_dense(&B, &c);
-      cholmod_free_factor(&L, &c);
     }
+    cholmod_free_dense(&B, &c);
+    cholmod_free_factor(&L, &c);
     cholmod_finish(&c);
     setThreads(1);
     const double diff = (x[0] - x[1]).lpNorm<Eigen::Infinity>() / x[0].lpNorm<Eigen::Infinity>();

@@ -272,8 +272,8 @@ TEST(DenseLU, BlockedLUIsAccurateAndTheSameOnAnyThreadCount) {
   EXPECT_LT((Kx[0] - A * v).norm(), 1e-13 * (A * v).norm());
 }
 
-// S = L L^T from the Schur factor's trailing block: blocks of 256 rows, the last one
-// partial (700 = 2 x 256 + 188), against Eigen's product, exactly symmetric, and the
+// S = L L^T from the Schur factor's trailing block: block columns of 256, the last
+// one partial (700 = 2 x 256 + 188), shared among threads (n >= 512), against Eigen's product, exactly symmetric, and the
 // same to the bit on 1, 2 and 3 threads.
 TEST(DenseKernels, TriangularGramMatchesEigenAndIsTheSameOnAnyThreadCount) {
   const int n = 700;
