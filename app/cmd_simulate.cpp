@@ -179,6 +179,9 @@ void SimulateCommand::declare(ParamRegistry& r) {
         "implicit: with the cache full, a stage whose step size has no factorization is solved "
         "with the cached one at most this many rungs away (a defect correction converged to the "
         "stage's own solution) until that has cost about a factorization (0: always factorize)");
+  r.add("integrator", "reach-budget", &implicit_.reach_budget,
+        "implicit: reach iterations (stage solves) a step size may spend between its "
+        "factorizations: what one factorization costs in stage solves");
   r.add("integrator", "face-solver", &implicit_.face_solver,
         "implicit: the contact-face method: dense (chord Newton on a dense LU), krylov (Newton "
         "with GMRES, the dense LU its preconditioner), hodlr (S and the LU in hierarchical low-rank "

@@ -34,6 +34,7 @@ void ImplicitOptions::validate() const {
   require("cache", cache >= 1, "must be >= 1");
   require("rungs", rungs >= 1 && rungs <= 16, "must be in [1, 16]");
   require("reach", reach >= 0 && reach <= 8, "must be in [0, 8]");
+  require("reach-budget", reach_budget >= 1 && reach_budget <= 100000, "must be in [1, 100000]");
   require("refresh-ratio", refresh_ratio, halfOpen(0.0, 1.0));
   require("newton-tol", newton_tol, halfOpen(0.0, 1.0));
   require("memory-limit", memory_limit_mb, nonNegative());

@@ -12,10 +12,20 @@
 // A(d1) <= A(d), so it filters less and the estimate errs on the large side.
 //
 // Whether to reach or to factorize is a rent-or-buy choice: a rung is reached until
-// its iterations since it was last factorized cost about one factorization, then it
-// is factorized (in the cache, the rung farthest away goes), so no rung costs more
-// than twice what the better choice in hindsight would have. Only a run whose cache
-// is full reaches; every other run factorizes every rung as before.
+// its iterations since it was last factorized number --reach-budget (default 30,
+// about one factorization on coarse meshes), then it is factorized (in the cache, the
+// rung farthest away goes). With more rungs in the cycle than in the cache, every
+// rung bought evicts one the cycle needs again, so buying does not reduce the rungs
+// that must be reached, it only moves them, and on fine meshes a budget far above a
+// factorization's price pays. Measured on z-graded H/16, cache 12, the relaxation and
+// 2 bulk slips (hodlr; a factorization 50-80 stage solves): budget 30: 718
+// factorizations, 25,586 stages; 80: 440, 27,443; 240: 247, 31,014; 720: 125, 36,127;
+// never: 51, 38,832 (so 720 costs 31-44% less than 30, and 2-7% more than never). On
+// a coarse block, where a factorization costs about 10 stage solves (L = 1, H/8,
+// cache 3, tol 1e-4, one bulk slip), 720 costs more: 127 factorizations and 10,622
+// stages against 208 and 6,332, 4.5 s against 3.6 s. So the default stays at 30; a
+// default from the factor's structure (its flops against a stage's) is not built.
+// Only a run whose cache is full reaches; every other run factorizes every rung.
 #include <cmath>
 
 #include "anderson.hpp"
@@ -26,12 +36,11 @@
 namespace groove {
 
 namespace {
-// Reach iterations a rung may spend between factorizations, about the cost of one:
-// each is a stage solve (a forward and a back solve and the face Newton, warm after
-// the first). Measured on one core: z-graded H/16 a factorization 0.9 s, a stage
-// 0.016 s; H/24 6.0 s and 0.2 s (its face Newton dense).
-constexpr long kReachBudget = 30;
 constexpr int kAndersonDepth = 6;
+// Passes one reached stage may take before it counts as stalled and its rung is
+// factorized: a reach from a neighbour converges in about 4 (z-graded H/16: 3.7;
+// the coarse test block from two rungs away, a ratio 4 in A's stiff part: 4.7).
+constexpr long kStagePasses = 30;
 }  // namespace
 
 detail::CachedFactor* ImplicitIntegrator::reachFrom(int rung) {
@@ -46,7 +55,7 @@ bool ImplicitIntegrator::stage(double d, const Eigen::VectorXd& qbase, const Eig
                                const Eigen::VectorXd& Kqbase, double ts, Stage& out) {
   const int rung = rungOf(d);
   detail::CachedFactor* F = cache_->find(rung);
-  if (!F && opt_.reach > 0 && cache_->full() && reachSpent(rung) < kReachBudget) {
+  if (!F && opt_.reach > 0 && cache_->full() && reachSpent(rung) < opt_.reach_budget) {
     if (detail::CachedFactor* R = reachFrom(rung)) {
       stage_factor_ = R;
       if (reachStage(*R, rung, d, qbase, vbase, Kqbase, ts, out) == Reach::Converged) return true;
@@ -76,7 +85,7 @@ ImplicitIntegrator::Reach ImplicitIntegrator::reachStage(detail::CachedFactor& F
   detail::AndersonMixing mix(kAndersonDepth);
   const double V = block_.loading().V;
   Stage x = out;  // the iterate (v with its products)
-  while (spent < kReachBudget) {
+  for (long pass = 0; pass < kStagePasses && spent < opt_.reach_budget; ++pass) {
     Stage g = x;
     ++spent;
     ++stats_.reach_iterations;

@@ -6,7 +6,9 @@ value with its error bar (Richardson where the three values are monotone and giv
 order in [0.5, 6], otherwise the spread of the three, saying which).
 
   analyse.py --out OUT [--into DIR] N1 N2 ...
-reads OUT/convergence_hN (and OUT/convergence_hN_tol4 where run), writes
+reads OUT/convergence_hN (and OUT/convergence_hN_tol4 where run; OUT/convergence_default,
+the default mesh with --error-estimate, whose bar it checks against the extrapolated
+value), writes
 OUT/convergence/summary.json, table.md and convergence.png, and copies the first two
 into DIR (the committed record) when given.
 """
@@ -114,7 +116,31 @@ def load(out, levels):
         if os.path.isdir(d):
             for run in pl.runs(d):
                 tol4.setdefault(case_key(run), []).append(run_record(run, n))
-    return cases, tol4
+    default = {}  # case -> its run on the default mesh with --error-estimate
+    d = os.path.join(out, "convergence_default")
+    if os.path.isdir(d):
+        for run in pl.runs(d):
+            default[case_key(run)] = run
+    return cases, tol4, default
+
+
+def error_bar_check(run, ext):
+    """Does the default mesh's printed error bar cover its distance to the
+    extrapolated value (itself uncertain by its own bar, which is not added)?"""
+    s = run.summary
+    mu, bar = float(s["mu_M"]), float(s.get("mu_M_error", float("nan")))
+    c = dict(dx=run.num("dx"), dx_second=float(s["dx_second"]) if "dx_second" in s else None,
+             mu_M=mu, mu_M_error=bar, mu_M_second=float(s["mu_M_second"]) if "mu_M_second" in s else None,
+             periodic=bool(int(s.get("periodic", 0))), wall_s=float(s["wall_s"]) if "wall_s" in s else None)
+    if ext["value"] is None or not np.isfinite(mu):
+        return dict(c, distance=None, covered=None, verdict="no extrapolated value")
+    c["distance"] = abs(mu - ext["value"])
+    c["relative_distance"] = c["distance"] / abs(ext["value"])
+    three = ext["method"] == "richardson" or ext["method"].startswith("spread")
+    c["covered"] = bool(np.isfinite(bar) and c["distance"] <= bar)
+    c["verdict"] = ("covered" if c["covered"] else "NOT covered") + (
+        "" if three else " (against the finest mesh only: fewer than three meshes)")
+    return c
 
 
 def time_error(t, runs):
@@ -128,7 +154,7 @@ def time_error(t, runs):
                 mu_first_difference=diff("mu_first"))
 
 
-def summarise(cases, tol4):
+def summarise(cases, tol4, default):
     out = []
     for key in sorted(cases):
         phi, depth, nx, pext, L = key
@@ -140,6 +166,8 @@ def summarise(cases, tol4):
                                    order=ext["mu_M"]["order"], method=ext["mu_M"]["method"]),
                  extrapolated_all=ext)
         c["time_error"] = [time_error(t, runs) for t in sorted(tol4.get(key, []), key=lambda r: r["N"])]
+        if key in default:
+            c["default_mesh"] = error_bar_check(default[key], ext["mu_M"])
         out.append(c)
     return out
 
@@ -172,6 +200,12 @@ def table(cases):
             lines.append("* time error at H/%d: at tol %g mu_M is %s (%s from the study's tolerance), "
                          "the first peak %s (%s)" % (t["N"], t["tol"], fmt(t["mu_M"]), fmt(t["mu_M_difference"], 5),
                                                      fmt(t["mu_first"]), fmt(t["mu_first_difference"], 5)))
+        m = c.get("default_mesh")
+        if m:
+            lines.append("* default mesh (dx %s, --error-estimate against dx %s): mu_M %s +- %s; distance to "
+                         "the extrapolated value %s: %s" % (
+                             fmt(m["dx"], 5), fmt(m["dx_second"], 5), fmt(m["mu_M"]), fmt(m["mu_M_error"]),
+                             fmt(m["distance"]), m["verdict"]))
         lines.append("")
     return "\n".join(lines)
 
@@ -212,11 +246,11 @@ def main():
     ap.add_argument("levels", nargs="+", type=int)
     a = ap.parse_args()
     levels = sorted(a.levels)
-    cases, tol4 = load(a.out, levels)
+    cases, tol4, default = load(a.out, levels)
     if not cases:
         sys.exit("convergence: no runs under %s" % a.out)
     summary = dict(about="mu_M against face cell size on the z-graded family (studies/convergence/run.sh)",
-                   levels=levels, cases=summarise(cases, tol4))
+                   levels=levels, cases=summarise(cases, tol4, default))
     d = os.path.join(a.out, "convergence")
     os.makedirs(d, exist_ok=True)
     with open(os.path.join(d, "summary.json"), "w") as f:

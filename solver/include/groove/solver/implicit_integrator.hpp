@@ -57,6 +57,11 @@ struct ImplicitOptions {
   /// that converges to the stage's own solution, until its iterations have cost
   /// about one factorization; then its rung is factorized. 0: always factorize.
   int reach = 2;
+  /// Reach iterations (each a stage solve) a rung may spend between its
+  /// factorizations; about one factorization's cost on coarse meshes. On fine ones,
+  /// where a bought rung evicts one the cycle needs again, far more pays
+  /// (implicit_reach.cpp).
+  int reach_budget = 30;
   /// Newton stops at a full step below this x (V + max|v|); 0: tol / 1000, so that
   /// its error stays a thousandth of the local error the step controller allows.
   double newton_tol = 0;
