@@ -16,6 +16,9 @@
 #           thread, the first GROWTH_STEPS (1,000) steps, one after the other: the cost
 #           per step against the face size, with fitted exponents (H/32 at 1 thread is
 #           the threads part's run: the same command)
+# The runs whose cache is cut to fit (h32, h48, threads) reach rungs from their
+# neighbours with --reach-budget REACH_BUDGET (default 720: docs/performance.md, "The
+# reach budget").
 # Every run checkpoints; the script started again skips finished runs and resumes the
 # others from their checkpoints. Writes OUT/*.json (and the run files in OUT/runs/,
 # which the measured record leaves out) and OUT/summary.md.
@@ -30,6 +33,7 @@ OUT="${1:-$ROOT/studies/fem/measured/fine-meshes-$version}"
 mkdir -p "$OUT"
 MESH=(--phi 0 --uniform-y --grading 1.2 --dx-max 0.25)
 PY="${PYTHON:-/usr/bin/python3}"  # (Debian's, with h5py: install-deps)
+REACH=(--reach-budget "${REACH_BUDGET:-720}")
 dx() { "$PY" -c "print(repr(1.0 / $1))"; }
 
 # run NAME THREADS ARGS...: one simulate into OUT/NAME.{h5,json}, resumed if it was cut
@@ -69,13 +73,15 @@ for part in $PARTS; do
         run "h24_$m" 1 "${MESH[@]}" --dx "$(dx 24)" --cycles "$CYCLES" --memory-limit 9000 --face-solver $m &
       done
       wait ;;
-    h32) run h32_hodlr 2 "${MESH[@]}" --dx "$(dx 32)" --cycles "$CYCLES" --memory-limit 12000 --face-solver hodlr ;;
-    h48) run h48_hodlr 2 "${MESH[@]}" --dx "$(dx 48)" --cycles 3 --memory-limit 20000 --face-solver hodlr ;;
+    h32) run h32_hodlr 2 "${MESH[@]}" --dx "$(dx 32)" --cycles "$CYCLES" --memory-limit 12000 --face-solver hodlr \
+           "${REACH[@]}" ;;
+    h48) run h48_hodlr 2 "${MESH[@]}" --dx "$(dx 48)" --cycles 3 --memory-limit 20000 --face-solver hodlr \
+           "${REACH[@]}" ;;
     threads)
       n="${THREADS_N:-32}" steps="${THREADS_STEPS:-1000}"
       for t in 1 2; do
         run "threads_h${n}_t$t" $t "${MESH[@]}" --dx "$(dx "$n")" --max-steps "$steps" --memory-limit 12000 \
-          --face-solver hodlr --threads $t
+          --face-solver hodlr --threads $t "${REACH[@]}"
       done
       "$PY" - "$OUT/runs/threads_h${n}_t1.h5" "$OUT/runs/threads_h${n}_t2.h5" > "$OUT/threads_h${n}_digits.txt" <<'PY'
 import sys, h5py, numpy as np
