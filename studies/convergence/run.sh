@@ -42,34 +42,23 @@ case_tables() {  # N [first]: the [[case]] tables of level N (first: only the fi
   fi
 }
 
+base() {  # the sweep's header and the [base] lines every run shares
+  printf '[sweep]\nmode = "list"\n[base]\ncycles = %s\nu-max = 0.12\n' "$CYCLES"
+}
+
 level() {  # N [TOML lines [first]]: the sweep of face cells H/N
   local n="$1" extra="${2:-}" which="${3:-}"
   local dx
   dx=$("$PY" -c "print(repr(1.0 / $n))")
-  cat <<TOML
-[sweep]
-mode = "list"
-[base]
-cycles = $CYCLES
-u-max = 0.12
-dx = $dx
-uniform-y = true
-grading = $GRADING
-dx-max = $DX_MAX
-TOML
+  base
+  printf 'dx = %s\nuniform-y = true\ngrading = %s\ndx-max = %s\n' "$dx" "$GRADING" "$DX_MAX"
   if [ -n "$extra" ]; then printf "%b\n" "$extra"; fi
   case_tables "$n" "$which"
 }
 
 default_mesh() {  # every case on the default mesh, with the error bar it prints
-  cat <<TOML
-[sweep]
-mode = "list"
-[base]
-cycles = $CYCLES
-u-max = 0.12
-error-estimate = true
-TOML
+  base
+  printf 'error-estimate = true\n'
   case_tables 12
 }
 
