@@ -178,10 +178,11 @@ void SimulateCommand::declare(ParamRegistry& r) {
   r.add("integrator", "reach", &implicit_.reach,
         "implicit: with the cache full, a stage whose step size has no factorization is solved "
         "with the cached one at most this many rungs away (a defect correction converged to the "
-        "stage's own solution) until that has cost about a factorization (0: always factorize)");
+        "stage's own solution) until it has spent --reach-budget passes (0: always factorize)");
   r.add("integrator", "reach-budget", &implicit_.reach_budget,
-        "implicit: reach iterations (stage solves) a step size may spend between its "
-        "factorizations: what one factorization costs in stage solves");
+        "implicit: reach passes (stage solves) a step size may spend between its "
+        "factorizations (30: about one factorization on coarse meshes; fine meshes whose "
+        "cache is cut gain from far more, e.g. 720)");
   r.add("integrator", "face-solver", &implicit_.face_solver,
         "implicit: the contact-face method: dense (chord Newton on a dense LU), krylov (Newton "
         "with GMRES, the dense LU its preconditioner), hodlr (S and the LU in hierarchical low-rank "

@@ -59,7 +59,7 @@ level() {  # N [TOML lines [first]]: the sweep of face cells H/N
 default_mesh() {  # every case on the default mesh, with the error bar it prints
   base
   printf 'error-estimate = true\n'
-  case_tables 12
+  case_tables 12  # (the default mesh's face cells: every case, no fine-mesh settings)
 }
 
 for n in $LEVELS; do level "$n" | sweep "convergence_h$n"; done

@@ -367,6 +367,14 @@ TEST(ImplicitIntegrator, AStageReachedFromANeighbourRungConvergesToItsOwnSolutio
   const FirstSlip q = firstSlipOfACoarseBlock(coarse);
   EXPECT_GT(q.stats.reached_stages, q.stats.stages / 10);
   EXPECT_LE(q.stats.reach_iterations, 8 * (q.stats.reached_stages + q.stats.reach_fallbacks));
+  // A large budget keeps that mean: a stage that does not converge stops at 30 passes
+  // and is factorized, not run on to its rung's whole budget (without that stop, 10.4
+  // passes a stage here at budget 720; with it 5.8 on the same block on the CLI).
+  ImplicitOptions generous = coarse;
+  generous.reach_budget = 720;
+  const FirstSlip g = firstSlipOfACoarseBlock(generous);
+  EXPECT_GT(g.stats.reached_stages, q.stats.reached_stages);
+  EXPECT_LE(g.stats.reach_iterations, 8 * (g.stats.reached_stages + g.stats.reach_fallbacks));
   const FirstSlip e = firstSlipOfACoarseBlock(every), r = firstSlipOfACoarseBlock(reached),
                   c = firstSlipOfACoarseBlock(cut);
   EXPECT_EQ(e.stats.reached_stages, 0);

@@ -273,8 +273,8 @@ TEST(DenseLU, BlockedLUIsAccurateAndTheSameOnAnyThreadCount) {
 }
 
 // S = L L^T from the Schur factor's trailing block: block columns of 256, the last
-// one partial (700 = 2 x 256 + 188), shared among threads (n >= 512), against Eigen's product, exactly symmetric, and the
-// same to the bit on 1, 2 and 3 threads.
+// one partial (700 = 2 x 256 + 188), shared among threads (n >= 512), against
+// Eigen's product, exactly symmetric, and the same to the bit on 1, 2 and 3 threads.
 TEST(DenseKernels, TriangularGramMatchesEigenAndIsTheSameOnAnyThreadCount) {
   const int n = 700;
   Eigen::MatrixXd L = Eigen::MatrixXd::Zero(n, n);

@@ -54,8 +54,8 @@ struct ImplicitOptions {
   int rungs = 2;          ///< step-size ladder 2^(k/rungs): rungs per doubling
   /// With the cache full, a stage whose rung has no factorization is solved with the
   /// cached one at most this many rungs away, by an accelerated defect correction
-  /// that converges to the stage's own solution, until its iterations have cost
-  /// about one factorization; then its rung is factorized. 0: always factorize.
+  /// that converges to the stage's own solution, until its iterations number
+  /// reach_budget; then its rung is factorized. 0: always factorize.
   int reach = 2;
   /// Reach iterations (each a stage solve) a rung may spend between its
   /// factorizations; about one factorization's cost on coarse meshes. On fine ones,
