@@ -475,13 +475,15 @@ void SimulateCommand::report(const RunResult& r) const {
     const ImplicitStats& is = m.implicit_stats;
     j["implicit"] = {{"accepted", is.accepted}, {"rejected", is.rejected},
                      {"newton_iterations", is.newton_iterations},
-                     {"factorizations", is.factorizations}, {"lu", is.lu},
+                     {"factorizations", is.factorizations},
+                     {"factorizations_ahead", is.factorizations_ahead}, {"lu", is.lu},
                      {"contact_switches", is.contact_switches},
                      {"stages", is.stages}, {"solves", is.solves},
                      {"face_solver", m.face_solver}, {"krylov_iterations", is.krylov_iterations},
                      {"reached_stages", is.reached_stages}, {"reach_iterations", is.reach_iterations},
                      {"reach_fallbacks", is.reach_fallbacks},
-                     {"seconds", {{"factor", is.t_factor}, {"lu", is.t_lu}, {"newton", is.t_newton},
+                     {"seconds", {{"factor", is.t_factor}, {"factor_wait", is.t_factor_wait},
+                                  {"lu", is.t_lu}, {"newton", is.t_newton},
                                   {"solve", is.t_solve}, {"step", is.t_step}}}};
     j["memory"] = {{"estimate_mb", m.memory.estimateMB()}, {"peak_rss_mb", m.peak_rss_mb},
                    {"limit_mb", m.memory.limit_mb}, {"factor_mb", m.memory.factor_mb},

@@ -48,23 +48,50 @@ double FactorCache::transientBytes() const {
   return 36.0 * double(nonzeros_) + 8.0 * nt * nt + s + pattern_->factorizingBytes(opt_.single_solves);
 }
 
+std::unique_ptr<FactorCache::Entry> FactorCache::make(double d) const {
+  auto ne = std::make_unique<Entry>();
+  ne->schur.setSinglePrecision(opt_.single_solves);
+  // Every d gives the same pattern: the analysis serves every factorization.
+  if (!ne->schur.compute(permuted(d), int(dofs_.bulk.size()), pattern_.get()))
+    throw std::runtime_error("implicit: the iteration matrix is not positive definite");
+  ne->face = makeFaceSystem(opt_.face_solver, ne->schur, dofs_, opt_.face_tol);
+  if (!faceSystemNeedsDenseSchur(opt_.face_solver)) ne->schur.releaseSchur();
+  return ne;
+}
+
 FactorCache::Entry& FactorCache::at(int rung, double d) {
   if (entries_.find(rung) == entries_.end()) {
-    if (static_cast<int>(entries_.size()) >= opt_.cache) entries_.erase(victim(rung));
-    const double t0 = now();
-    if (!pattern_) analyze(d);
-    auto ne = std::make_unique<Entry>();
-    ne->schur.setSinglePrecision(opt_.single_solves);
-    // Every d gives the same pattern: the analysis serves every factorization.
-    if (!ne->schur.compute(permuted(d), int(dofs_.bulk.size()), pattern_.get()))
-      throw std::runtime_error("implicit: the iteration matrix is not positive definite");
-    ne->face = makeFaceSystem(opt_.face_solver, ne->schur, dofs_, opt_.face_tol);
-    if (!faceSystemNeedsDenseSchur(opt_.face_solver)) ne->schur.releaseSchur();
-    ++stats_.factorizations;
-    stats_.t_factor += now() - t0;
-    entries_[rung] = std::move(ne);
+    const bool ahead = ahead_.rung() == rung;
+    settle();
+    if (!ahead) {
+      if (static_cast<int>(entries_.size()) >= opt_.cache) entries_.erase(victim(rung));
+      const double t0 = now();
+      if (!pattern_) analyze(d);
+      entries_[rung] = make(d);
+      ++stats_.factorizations;
+      stats_.t_factor += now() - t0;
+    }
   }
   return *find(rung);
+}
+
+void FactorCache::makeAhead(int rung, double d) {
+  settle();
+  if (entries_.count(rung)) return;
+  if (static_cast<int>(entries_.size()) >= opt_.cache) entries_.erase(victim(rung));
+  if (!pattern_) analyze(d);
+  ahead_.start(rung, [this, d] { return make(d); });
+}
+
+void FactorCache::settle() {
+  if (!ahead_.busy()) return;
+  const int rung = ahead_.rung();
+  double made = 0, waited = 0;
+  entries_[rung] = ahead_.take(made, waited);
+  ++stats_.factorizations;
+  ++stats_.factorizations_ahead;
+  stats_.t_factor += made;
+  stats_.t_factor_wait += waited;
 }
 
 FactorCache::Entry* FactorCache::find(int rung) {

@@ -26,6 +26,14 @@
 // stages against 208 and 6,332, 4.5 s against 3.6 s. So the default stays at 30; a
 // default from the factor's structure (its flops against a stage's) is not built.
 // Only a run whose cache is full reaches; every other run factorizes every rung.
+//
+// Once a rung has spent three quarters of its budget its factorization is started
+// ahead (FactorCache::makeAhead): on two threads it is made beside the reached stages
+// that finish the budget, so that the serial CHOLMOD factorization, half of a
+// factorization's time at H/32, leaves the integrator's path. It joins the cache when
+// the rung's budget is spent or its reach stalls, when another rung is factorized or
+// started ahead, or at the next checkpoint boundary: all points the run's own counts
+// fix, so that one and two threads take the same steps.
 #include <cmath>
 
 #include "anderson.hpp"
@@ -41,6 +49,10 @@ constexpr int kAndersonDepth = 6;
 // factorized: a reach from a neighbour converges in about 4 (z-graded H/16: 3.7;
 // the coarse test block from two rungs away, a ratio 4 in A's stiff part: 4.7).
 constexpr long kStagePasses = 30;
+// The share of the budget left when the rung's factorization is started ahead: at
+// z-graded H/32 a factorization on one thread costs as much as about 150 passes, a
+// quarter of a budget of 720 (what fine_meshes.sh gives such meshes).
+constexpr long kAheadShare = 4;
 }  // namespace
 
 detail::CachedFactor* ImplicitIntegrator::reachFrom(int rung) {
@@ -54,8 +66,13 @@ detail::CachedFactor* ImplicitIntegrator::reachFrom(int rung) {
 bool ImplicitIntegrator::stage(double d, const Eigen::VectorXd& qbase, const Eigen::VectorXd& vbase,
                                const Eigen::VectorXd& Kqbase, double ts, Stage& out) {
   const int rung = rungOf(d);
+  cache_->poll();
   detail::CachedFactor* F = cache_->find(rung);
   if (!F && opt_.reach > 0 && cache_->full() && reachSpent(rung) < opt_.reach_budget) {
+    // (Before reachFrom: starting it ahead evicts a rung.)
+    if (cache_->aheadRung() != rung &&
+        reachSpent(rung) >= opt_.reach_budget - opt_.reach_budget / kAheadShare)
+      cache_->makeAhead(rung, d);
     if (detail::CachedFactor* R = reachFrom(rung)) {
       stage_factor_ = R;
       if (reachStage(*R, rung, d, qbase, vbase, Kqbase, ts, out) == Reach::Converged) return true;

@@ -12,6 +12,8 @@
 namespace groove {
 
 void ImplicitIntegrator::save(StateArchive& ar) const {
+  if (cache_->aheadRung() != detail::FactorAhead::kNone)
+    throw std::logic_error("checkpoint: off a boundary, with a factorization in the making");
   ar.put("kind", std::string("implicit"));
   ar.put("implicit.t", t_);
   ar.put("implicit.h", h_);
@@ -47,6 +49,7 @@ void ImplicitIntegrator::save(StateArchive& ar) const {
   ar.put("implicit.stats.reached_stages", (long long)stats_.reached_stages);
   ar.put("implicit.stats.reach_iterations", (long long)stats_.reach_iterations);
   ar.put("implicit.stats.reach_fallbacks", (long long)stats_.reach_fallbacks);
+  ar.put("implicit.stats.factorizations_ahead", (long long)stats_.factorizations_ahead);
   std::vector<double> reached, spent;  // the reach budgets spent, so that it decides as before
   for (const auto& [k, n] : reach_spent_)
     if (n > 0) {
@@ -106,6 +109,8 @@ void ImplicitIntegrator::load(const StateArchive& ar) {
     stats_.reached_stages = ar.integer("implicit.stats.reached_stages");
     stats_.reach_iterations = ar.integer("implicit.stats.reach_iterations");
     stats_.reach_fallbacks = ar.integer("implicit.stats.reach_fallbacks");
+    if (ar.has("implicit.stats.factorizations_ahead"))
+      stats_.factorizations_ahead = ar.integer("implicit.stats.factorizations_ahead");
     const auto& reached = ar.array("implicit.reach.rungs");
     const auto& spent = ar.array("implicit.reach.spent");
     for (std::size_t i = 0; i < reached.size() && i < spent.size(); ++i) reach_spent_[int(reached[i])] = long(spent[i]);
@@ -123,6 +128,10 @@ void ImplicitIntegrator::load(const StateArchive& ar) {
   checkpointBoundary();
 }
 
-void ImplicitIntegrator::checkpointBoundary() { cache_->dropLinearizations(); }
+// A factor made ahead joins the cache here, so that a checkpoint holds none in the making.
+void ImplicitIntegrator::checkpointBoundary() {
+  cache_->settle();
+  cache_->dropLinearizations();
+}
 
 }  // namespace groove

@@ -367,6 +367,14 @@ TEST(ImplicitIntegrator, AStageReachedFromANeighbourRungConvergesToItsOwnSolutio
   const FirstSlip q = firstSlipOfACoarseBlock(coarse);
   EXPECT_GT(q.stats.reached_stages, q.stats.stages / 10);
   EXPECT_LE(q.stats.reach_iterations, 8 * (q.stats.reached_stages + q.stats.reach_fallbacks));
+  // Rungs that spend their budget are factorized ahead (on a second thread on two):
+  // the same run to the bit on one and two threads.
+  const FirstSlip q2 = firstSlipOfACoarseBlock(coarse, 2);
+  EXPECT_GT(q.stats.factorizations_ahead, q.stats.factorizations / 4);
+  EXPECT_EQ(q2.peak, q.peak);
+  EXPECT_EQ(q2.U, q.U);
+  EXPECT_EQ(q2.stats.stages, q.stats.stages);
+  EXPECT_EQ(q2.stats.factorizations_ahead, q.stats.factorizations_ahead);
   // A large budget keeps that mean: a stage that does not converge stops at 30 passes
   // and is factorized, not run on to its rung's whole budget (without that stop, 10.4
   // passes a stage here at budget 720; with it 5.8 on the same block on the CLI).

@@ -1,6 +1,7 @@
 // FactorCache: what it keeps when full, and that a factorization made again is
 // the one it evicted.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include "groove/geometry/generator.hpp"
 #include "groove/solver/implicit_integrator.hpp"
@@ -71,4 +72,45 @@ TEST(FactorCache, AFactorizationMadeAgainIsTheSame) {
   const Eigen::VectorXd g1 = cache.at(0, 0.01).schur.condense(r, y);
   EXPECT_EQ(b.stats.factorizations, 3);
   EXPECT_EQ((g1 - g0).cwiseAbs().maxCoeff(), 0.0);
+}
+
+// A factorization made ahead (on a thread of its own where the caller has two) takes
+// its place against the capacity at once: the rung farthest from it goes when it is
+// started, and it is not found until it joins. It is then the same to every digit as
+// one made at once, and the caller has its threads back.
+TEST(FactorCache, AFactorizationMadeAheadIsTheSameAndKeepsToTheCapacity) {
+  auto d = [](int k) { return 1e-3 * std::exp2(k / 2.0); };
+  SmallBlock direct(3);
+  FactorCache ref = direct.cache();
+  const int n = int(direct.dofs.bulk.size() + direct.dofs.face.size());
+  const Eigen::VectorXd r = Eigen::VectorXd::LinSpaced(n, -1.0, 1.0);
+  Eigen::VectorXd y;
+  const Eigen::VectorXd g_ref = ref.at(1, d(1)).schur.condense(r, y);
+  const int saved = omp_get_max_threads();
+  for (const int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    SmallBlock b(3);
+    FactorCache cache = b.cache();
+    for (int k : {0, 5, 4}) cache.at(k, d(k));
+    cache.makeAhead(1, d(1));
+    EXPECT_EQ(rungs(cache), (std::vector<int>{0, 4})) << threads << " threads";
+    EXPECT_TRUE(cache.full());
+    EXPECT_EQ(cache.find(1), nullptr);
+    EXPECT_EQ(cache.aheadRung(), 1);
+    const Eigen::VectorXd g = cache.at(1, d(1)).schur.condense(r, y);
+    EXPECT_EQ(omp_get_max_threads(), threads);
+    EXPECT_EQ(rungs(cache), (std::vector<int>{0, 1, 4}));
+    EXPECT_EQ(b.stats.factorizations, 4);
+    EXPECT_EQ(b.stats.factorizations_ahead, 1);
+    EXPECT_EQ((g - g_ref).cwiseAbs().maxCoeff(), 0.0);
+    // Started ahead for one rung, made for another: the first joins, then the
+    // second is made at once (evicting the farthest from it).
+    cache.makeAhead(7, d(7));
+    EXPECT_EQ(rungs(cache), (std::vector<int>{1, 4}));
+    cache.at(2, d(2));
+    EXPECT_EQ(rungs(cache), (std::vector<int>{1, 2, 4}));
+    EXPECT_EQ(b.stats.factorizations, 6);
+    EXPECT_EQ(b.stats.factorizations_ahead, 2);
+  }
+  omp_set_num_threads(saved);
 }

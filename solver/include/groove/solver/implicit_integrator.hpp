@@ -60,7 +60,8 @@ struct ImplicitOptions {
   /// Reach iterations (each a stage solve) a rung may spend between its
   /// factorizations; about one factorization's cost on coarse meshes. On fine ones,
   /// where a bought rung evicts one the cycle needs again, far more pays
-  /// (implicit_reach.cpp).
+  /// (implicit_reach.cpp). In the last quarter of its budget the rung's factorization
+  /// is started ahead, on a second thread where the run has two.
   int reach_budget = 30;
   /// Newton stops at a full step below this x (V + max|v|); 0: tol / 1000, so that
   /// its error stays a thousandth of the local error the step controller allows.
@@ -105,7 +106,13 @@ struct ImplicitStats {
   long reach_iterations = 0;   ///< their defect-correction iterations (each one stage solve)
   long reach_fallbacks = 0;    ///< reaches that did not converge (the rung was factorized)
   long solves = 0;  ///< forward + back solve pairs with a cached factor (stages, error estimates)
-  double t_factor = 0, t_lu = 0, t_newton = 0;  ///< wall seconds by phase (t_newton includes t_lu)
+  long factorizations_ahead = 0;  ///< of the factorizations, those made ahead of their use
+  /// Wall seconds by phase (t_newton includes t_lu). t_factor counts every
+  /// factorization, also one made on a second thread while the run went on.
+  double t_factor = 0, t_lu = 0, t_newton = 0;
+  /// Wall seconds the run spent on factorizations made ahead: waiting for them, or
+  /// making them when it has one thread.
+  double t_factor_wait = 0;
   double t_solve = 0;  ///< wall seconds in the solves
   double t_step = 0;   ///< wall seconds in step(), rejected tries included
 };
