@@ -16,24 +16,46 @@
 #include "threads.hpp"
 
 namespace {
-// CHOLMOD's supernodal factorization asks OpenMP for 4 threads in its assembly
-// loops whatever OMP_NUM_THREADS says, and only OMP_THREAD_LIMIT, read once when
-// the OpenMP runtime starts, caps such a request. Workers beyond the cores spin
-// for them and slow every thread (measured, H/8 run on one thread of a 2-core
-// machine: 14.7 s, 13.3 s with the limit; the same digits). So the process
-// starts itself again, once, with the limit set to its thread count.
-// --threads N stands for OMP_NUM_THREADS = N (and so for the limit).
-void limitOpenMPThreads(int argc, char** argv) {
+// The process starts itself again, once, with two settings that can only be given
+// before it starts:
+// * OMP_THREAD_LIMIT at its thread count. CHOLMOD's supernodal factorization asks
+//   OpenMP for 4 threads in its assembly loops whatever OMP_NUM_THREADS says, and only
+//   the limit, read once when the OpenMP runtime starts, caps such a request. Workers
+//   beyond the cores spin for them and slow every thread (measured, H/8 run on one
+//   thread of a 2-core machine: 14.7 s, 13.3 s with the limit; the same digits).
+//   --threads N stands for OMP_NUM_THREADS = N (and so for the limit).
+// * glibc's malloc asking for transparent huge pages (GLIBC_TUNABLES
+//   glibc.malloc.hugetlb=1, where the kernel gives them on request). Every
+//   factorization of a fine mesh allocates its gigabytes afresh, and with 4 KiB pages
+//   the kernel spends seconds faulting them in: z-graded H/24, the first 150 steps on
+//   one thread, 11.3 million page faults and 258 s against 154,000 and 174 s with huge
+//   pages (the same digits; peak resident 8,745 against 8,782 MB). A tunable the
+//   caller set (glibc.malloc.hugetlb=0 turns it off) is kept.
+constexpr const char* kHugePages = "glibc.malloc.hugetlb";
+
+bool setHugePages() {
+  const char* old = std::getenv("GLIBC_TUNABLES");
+  const std::string tunables = old ? old : "";
+  if (tunables.find(kHugePages) != std::string::npos) return false;
+  const std::string mine = std::string(kHugePages) + "=1";
+  setenv("GLIBC_TUNABLES", (tunables.empty() ? mine : tunables + ":" + mine).c_str(), 1);
+  return true;
+}
+
+void startAgainWithLimits(int argc, char** argv) {
   const int given = groove::app::threadsFromArgs(argc, argv);
   if (given > 0) setenv("OMP_NUM_THREADS", std::to_string(given).c_str(), 1);
-  if (std::getenv("OMP_THREAD_LIMIT")) return;
-  const std::string n = std::to_string(given > 0 ? given : omp_get_max_threads());
-  setenv("OMP_THREAD_LIMIT", n.c_str(), 1);
-  execv("/proc/self/exe", argv);  // where that fails, run without the limit
+  bool again = setHugePages();
+  if (!std::getenv("OMP_THREAD_LIMIT")) {
+    const std::string n = std::to_string(given > 0 ? given : omp_get_max_threads());
+    setenv("OMP_THREAD_LIMIT", n.c_str(), 1);
+    again = true;
+  }
+  if (again) execv("/proc/self/exe", argv);  // where that fails, run without them
 }
 }  // namespace
 
 int main(int argc, char** argv) {
-  limitOpenMPThreads(argc, argv);
+  startAgainWithLimits(argc, argv);
   return groove::app::runGroove(argc, argv);
 }

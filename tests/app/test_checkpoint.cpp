@@ -222,6 +222,20 @@ TEST_F(Cli, TheSolverRunsOnTheRequestedThreads) {
   }
 }
 
+// main() starts the process again with malloc asking for transparent huge pages
+// (fine meshes fault their factorizations in a third as fast without), unless the
+// caller's GLIBC_TUNABLES says otherwise.
+TEST_F(Cli, HugePagesAreAskedForUnlessTheCallerSaysNo) {
+  for (const std::string tunables : {"", "glibc.malloc.hugetlb=0"}) {
+    const std::string cmd = "cd '" + dir_.string() + "' && env -u GLIBC_TUNABLES " +
+                            (tunables.empty() ? "" : "GLIBC_TUNABLES=" + tunables + " ") + "'" + GROOVE_BINARY +
+                            "' simulate --phi 0 --dx 0.5 --max-steps 3 --json > t.json 2>/dev/null";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    const auto j = nlohmann::json::parse(slurp((dir_ / "t.json").string()));
+    EXPECT_EQ(j["huge_pages"].get<bool>(), tunables.empty()) << tunables;
+  }
+}
+
 TEST_F(Cli, ExplicitRunResumesExactly) {
   // The reference integrator checkpoints every step's state the same way.
   const std::string ex = "simulate --integrator explicit --phi 0 --dx 0.25 --max-steps 40000 --checkpoint-every 0";
