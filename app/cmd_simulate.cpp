@@ -3,7 +3,6 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -12,6 +11,7 @@
 #include <sstream>
 
 #include "groove/core/parameter.hpp"
+#include "huge_pages.hpp"
 #include "log.hpp"
 #include "mesh_input.hpp"
 #include "simulate_command.hpp"
@@ -468,9 +468,7 @@ void SimulateCommand::report(const RunResult& r) const {
   // What the solver's loops ran on: the run's OpenMP threads (meshing must not change
   // them) and the cap main() sets on every team.
   j["threads"] = {{"openmp", m.threads}, {"limit", omp_get_thread_limit()}};
-  // Whether malloc asks for transparent huge pages (main() sets it unless told not to).
-  const char* tunables = std::getenv("GLIBC_TUNABLES");
-  j["huge_pages"] = tunables && std::string(tunables).find("glibc.malloc.hugetlb=1") != std::string::npos;
+  j["huge_pages"] = hugePagesAsked();  // (main() asks unless told not to)
   j["integrator"] = integrator_;
   if (integrator_ == "explicit") {
     j["dt"] = m.dt;

@@ -13,6 +13,7 @@
 
 #include "command.hpp"
 #include "common.hpp"
+#include "huge_pages.hpp"
 #include "threads.hpp"
 
 namespace {
@@ -24,28 +25,11 @@ namespace {
 //   beyond the cores spin for them and slow every thread (measured, H/8 run on one
 //   thread of a 2-core machine: 14.7 s, 13.3 s with the limit; the same digits).
 //   --threads N stands for OMP_NUM_THREADS = N (and so for the limit).
-// * glibc's malloc asking for transparent huge pages (GLIBC_TUNABLES
-//   glibc.malloc.hugetlb=1, where the kernel gives them on request). Every
-//   factorization of a fine mesh allocates its gigabytes afresh, and with 4 KiB pages
-//   the kernel spends seconds faulting them in: z-graded H/24, the first 150 steps on
-//   one thread, 11.3 million page faults and 258 s against 154,000 and 174 s with huge
-//   pages (the same digits; peak resident 8,745 against 8,782 MB). A tunable the
-//   caller set (glibc.malloc.hugetlb=0 turns it off) is kept.
-constexpr const char* kHugePages = "glibc.malloc.hugetlb";
-
-bool setHugePages() {
-  const char* old = std::getenv("GLIBC_TUNABLES");
-  const std::string tunables = old ? old : "";
-  if (tunables.find(kHugePages) != std::string::npos) return false;
-  const std::string mine = std::string(kHugePages) + "=1";
-  setenv("GLIBC_TUNABLES", (tunables.empty() ? mine : tunables + ":" + mine).c_str(), 1);
-  return true;
-}
-
+// * glibc's malloc asking for transparent huge pages (huge_pages.hpp).
 void startAgainWithLimits(int argc, char** argv) {
   const int given = groove::app::threadsFromArgs(argc, argv);
   if (given > 0) setenv("OMP_NUM_THREADS", std::to_string(given).c_str(), 1);
-  bool again = setHugePages();
+  bool again = groove::app::askForHugePages();
   if (!std::getenv("OMP_THREAD_LIMIT")) {
     const std::string n = std::to_string(given > 0 ? given : omp_get_max_threads());
     setenv("OMP_THREAD_LIMIT", n.c_str(), 1);

@@ -12,10 +12,10 @@ namespace groove::detail {
 FactorAhead::~FactorAhead() { discard(); }
 
 void FactorAhead::start(int rung, Make make) {
-  rung_ = rung;
   const int threads = omp_get_max_threads();
   if (threads < 2) {
     make_ = std::move(make);
+    rung_ = rung;
     return;
   }
   // Its own loops on one thread (they give the same digits on any count), the
@@ -28,6 +28,7 @@ void FactorAhead::start(int rung, Make make) {
     m.seconds = now() - t0;
     return m;
   });
+  rung_ = rung;  // (once its thread runs)
   caller_threads_ = threads;
   omp_set_num_threads(threads - 1);
 }

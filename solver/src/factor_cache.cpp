@@ -77,9 +77,7 @@ FactorCache::Entry& FactorCache::at(int rung, double d) {
 
 void FactorCache::makeAhead(int rung, double d) {
   settle();
-  if (entries_.count(rung)) return;
   if (static_cast<int>(entries_.size()) >= opt_.cache) entries_.erase(victim(rung));
-  if (!pattern_) analyze(d);
   ahead_.start(rung, [this, d] { return make(d); });
 }
 

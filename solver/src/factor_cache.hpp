@@ -12,8 +12,8 @@
 #include <string>
 
 #include "face_dofs.hpp"
-#include "factor_ahead.hpp"
 #include "face_system.hpp"
+#include "factor_ahead.hpp"
 #include "groove/solver/fem/assembly.hpp"
 #include "groove/solver/implicit_integrator.hpp"
 #include "groove/solver/schur_factor.hpp"
@@ -38,7 +38,8 @@ class FactorCache {
   /// makeAhead()), its face system cut for the contact state of the FaceDofs. A factor
   /// made ahead for another rung joins the cache first.
   Entry& at(int rung, double d);
-  /// Starts making rung's factorization ahead (FactorAhead): the rung farthest from it
+  /// Starts making the factorization of `rung`, which the cache (full) lacks, ahead
+  /// (FactorAhead): the rung farthest from it
   /// goes now, so that the cache with the factor being made keeps to its capacity; a
   /// factor made ahead before joins the cache first. The rung is not in the cache (not
   /// found by find()) until at() or settle().
