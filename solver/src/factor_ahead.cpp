@@ -1,5 +1,6 @@
 #include "factor_ahead.hpp"
 
+#include <malloc.h>
 #include <omp.h>
 
 #include <chrono>
@@ -11,9 +12,11 @@ namespace groove::detail {
 
 FactorAhead::~FactorAhead() { discard(); }
 
+bool FactorAhead::threaded() { return omp_get_max_threads() >= 2; }
+
 void FactorAhead::start(int rung, Make make) {
   const int threads = omp_get_max_threads();
-  if (threads < 2) {
+  if (!threaded()) {
     make_ = std::move(make);
     rung_ = rung;
     return;
@@ -25,6 +28,7 @@ void FactorAhead::start(int rung, Make make) {
     const double t0 = now();
     Made m;
     m.factor = make();
+    malloc_trim(0);  // (its transients, free in this thread's arena, to the system)
     m.seconds = now() - t0;
     return m;
   });
