@@ -8,6 +8,7 @@
 #include "cholmod_ordering.hpp"
 #include "dense_lapack.hpp"
 #include "leading_sweeps.hpp"
+#include "tiled_blas.hpp"
 
 namespace groove::detail {
 
@@ -156,7 +157,10 @@ bool SchurFactor::compute(const Eigen::SparseMatrix<double>& A, int nb, const Sc
     analyze(lower, nb);
   }
   m.dropped = false;
-  cholmod_factorize(&cs, m.L, &m.c);
+  {
+    const TiledBlas tiled;  // its dense kernels on every thread, the same bits on any count
+    cholmod_factorize(&cs, m.L, &m.c);
+  }
   m.xf.clear();
   m.xf.shrink_to_fit();
   if (m.c.status != CHOLMOD_OK || m.L->minor != m.L->n) return false;
