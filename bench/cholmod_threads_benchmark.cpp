@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <optional>
 
 #include "../solver/src/tiled_blas.hpp"
 #include "bench_util.hpp"
@@ -82,12 +83,9 @@ int main(int argc, char** argv) {
       std::vector<double> runs;
       for (int rep = 0; rep < 3; ++rep) {
         const auto t0 = std::chrono::steady_clock::now();
-        if (tiled) {
-          const detail::TiledBlas scope;
-          cholmod_factorize(&cs, L, &c);
-        } else {
-          cholmod_factorize(&cs, L, &c);
-        }
+        std::optional<detail::TiledBlas> scope;
+        if (tiled) scope.emplace();
+        cholmod_factorize(&cs, L, &c);
         runs.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       }
       std::sort(runs.begin(), runs.end());

@@ -1,6 +1,5 @@
 #include "factor_ahead.hpp"
 
-#include <malloc.h>
 #include <omp.h>
 
 #include <chrono>
@@ -12,11 +11,9 @@ namespace groove::detail {
 
 FactorAhead::~FactorAhead() { discard(); }
 
-bool FactorAhead::threaded() { return omp_get_max_threads() >= 2; }
-
 void FactorAhead::start(int rung, Make make) {
   const int threads = omp_get_max_threads();
-  if (!threaded()) {
+  if (threads < 2) {
     make_ = std::move(make);
     rung_ = rung;
     return;
@@ -28,7 +25,6 @@ void FactorAhead::start(int rung, Make make) {
     const double t0 = now();
     Made m;
     m.factor = make();
-    malloc_trim(0);  // (its transients, free in this thread's arena, to the system)
     m.seconds = now() - t0;
     return m;
   });

@@ -28,10 +28,6 @@ class FactorAhead {
   /// or more OpenMP threads; the caller keeps one fewer until it is done). !busy().
   void start(int rung, Make make);
   bool busy() const { return rung_ != kNone; }
-  /// Whether start() now makes a factor on a thread of its own (else at take()).
-  static bool threaded();
-  /// Whether the factor being made is made on a thread of its own.
-  bool onOwnThread() const { return job_.valid(); }
   int rung() const { return rung_; }
   /// Gives the caller its threads back once the factor is made (cheap, at any time).
   void poll();

@@ -1,7 +1,5 @@
 #include "factor_cache.hpp"
 
-#include <malloc.h>
-
 #include <cstdlib>
 #include <stdexcept>
 
@@ -66,7 +64,7 @@ FactorCache::Entry& FactorCache::at(int rung, double d) {
     const bool ahead = ahead_.rung() == rung;
     settle();
     if (!ahead) {
-      if (static_cast<int>(entries_.size()) >= opt_.cache) evictFor(rung, false);
+      if (static_cast<int>(entries_.size()) >= opt_.cache) entries_.erase(victim(rung));
       const double t0 = now();
       if (!pattern_) analyze(d);
       entries_[rung] = make(d);
@@ -79,7 +77,7 @@ FactorCache::Entry& FactorCache::at(int rung, double d) {
 
 void FactorCache::makeAhead(int rung, double d) {
   settle();
-  if (static_cast<int>(entries_.size()) >= opt_.cache) evictFor(rung, true);
+  if (static_cast<int>(entries_.size()) >= opt_.cache) entries_.erase(victim(rung));
   ahead_.start(rung, [this, d] { return make(d); });
 }
 
@@ -87,9 +85,7 @@ void FactorCache::settle() {
   if (!ahead_.busy()) return;
   const int rung = ahead_.rung();
   double made = 0, waited = 0;
-  const bool own_thread = ahead_.onOwnThread();
   entries_[rung] = ahead_.take(made, waited);
-  entries_[rung]->own_thread = own_thread;
   ++stats_.factorizations;
   ++stats_.factorizations_ahead;
   stats_.t_factor += made;
@@ -121,18 +117,6 @@ std::map<int, std::unique_ptr<FactorCache::Entry>>::iterator FactorCache::victim
     if (dj > dv || (dj == dv && j->second->used < v->second->used)) v = j;
   }
   return v;
-}
-
-// Each thread allocates from its own malloc arena, and a freed block goes back to the
-// arena it came from. A victim from another arena than the one its successor is made
-// in would stay there, free but resident, beside the new factor (measured: a
-// 2-thread z-graded H/16 run 25% above its plan), so its pages go back to the system.
-// Within one arena they are reused and kept.
-void FactorCache::evictFor(int rung, bool ahead) {
-  const auto v = victim(rung);
-  const bool other_arena = v->second->own_thread != (ahead && FactorAhead::threaded());
-  entries_.erase(v);
-  if (other_arena) malloc_trim(0);
 }
 
 void FactorCache::dropLinearizations() {

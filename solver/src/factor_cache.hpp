@@ -25,7 +25,6 @@ struct CachedFactor {
   std::unique_ptr<FaceSystem> face;  // cut for the contact state `contact`
   std::string contact;
   long used = 0;                     // the cache clock at its last use
-  bool own_thread = false;           // made on FactorAhead's thread (its malloc arena)
 };
 
 class FactorCache {
@@ -83,7 +82,6 @@ class FactorCache {
   // only what is fixed for the run: it may run on FactorAhead's thread.
   std::unique_ptr<Entry> make(double d) const;
   std::map<int, std::unique_ptr<Entry>>::iterator victim(int rung);
-  void evictFor(int rung, bool ahead);
   std::unique_ptr<SchurFactor> pattern_;            // the symbolic analysis
   long nonzeros_ = 0;                               // of A
   std::map<int, std::unique_ptr<Entry>> entries_;  // by rung
