@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "command.hpp"
 #include "common.hpp"
@@ -205,9 +206,54 @@ class OptimizeCommand : public Command {
   }
 
   int run() override {
-    // 1. Validate everything before any work.
     reg_->applyConfig();
     applyThreads(threads_);
+    validate();
+    if (reg_->writeConfigRequested()) {  // alpha, when it came from the calibration, as a comment
+      reg_->writeConfig(calibration_.empty() ? std::set<std::string>{} : std::set<std::string>{"alpha"});
+      return 0;
+    }
+    // The reduced-model design (refuses unreachable targets with the range; with
+    // --verify the FEM decides, and the loop starts from the nearest one).
+    const auto t0 = std::chrono::steady_clock::now();
+    DesignProblem first = p_;
+    if (verify_) {
+      const auto [lo, hi] = reachable(p_);
+      first.target = std::clamp(p_.target, lo, hi);
+    }
+    Outcome o;
+    o.chosen = optimizeDesign(first);
+    o.t_reduced = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    nlohmann::json j;
+    j["target"] = p_.target;
+    j["pext"] = p_.loading.pext;
+    j["alpha"] = p_.alpha;
+    j["objective"] = objective_;
+    j["reduced_seconds"] = o.t_reduced;
+    if (verify_)
+      if (const std::optional<int> stopped = verify(o, j)) return *stopped;
+    describe(o, j);
+    writeOutputs(o, j);
+    if (json_)
+      std::cout << j.dump(2) << "\n";
+    else
+      printSummary(o);
+    return verify_ && !o.converged ? kExitFailure : 0;
+  }
+
+ private:
+  // What the command reports: the chosen design and, with --verify, its FEM evaluation.
+  struct Outcome {
+    DesignResult chosen;
+    double t_reduced = 0;  // s in the reduced-model search
+    FemPoint fem;
+    std::vector<FemPoint> history;
+    bool converged = false;
+    std::string message;
+  };
+
+  // Everything before any work.
+  void validate() {
     p_.objective = parseSecondary(objective_);
     require("L", p_.block.L, positive());  // the block first: the bounds below refer to it
     require("W", p_.block.W, positive());
@@ -239,76 +285,60 @@ class OptimizeCommand : public Command {
     if (!mesh_out_.empty()) requireWritable("mesh-out", mesh_out_);
     if (!plot_.empty()) requireWritable("plot", plot_);
     if (!cache_dir_.empty()) requireCreatableDir("cache-dir", cache_dir_);
-    if (reg_->writeConfigRequested()) {  // alpha, when it came from the calibration, as a comment
-      reg_->writeConfig(calibration_.empty() ? std::set<std::string>{} : std::set<std::string>{"alpha"});
-      return 0;
-    }
+  }
 
-    // 2. The reduced-model design (refuses unreachable targets with the range;
-    // with --verify the FEM decides, and the loop starts from the nearest one).
-    const auto t0 = std::chrono::steady_clock::now();
-    DesignProblem first = p_;
-    if (verify_) {
-      const auto [lo, hi] = reachable(p_);
-      first.target = std::clamp(p_.target, lo, hi);
+  // The closed loop; an exit status where the command ends here (interrupted, or no
+  // FEM value at all).
+  std::optional<int> verify(Outcome& o, nlohmann::json& j) const {
+    // SIGINT / SIGTERM: the running FEM cases stop with their checkpoints and the
+    // same command continues (finished runs come from the cache, the others resume).
+    StopSignals signals;
+    const VerifyResult v = verifyWithFem();
+    o.chosen = v.design;
+    o.fem = v.fem;
+    o.history = v.history;
+    o.converged = v.converged;
+    o.message = v.message;
+    j["rounds"] = v.rounds;
+    if (StopSignals::received()) {
+      std::fprintf(stderr, "groove optimize: interrupted; the same command continues it (FEM runs "
+                   "cached or checkpointed in %s)\n", cache_dir_.c_str());
+      return 128 + StopSignals::received();
     }
-    const DesignResult reduced = optimizeDesign(first);
-    const double t_reduced = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    nlohmann::json j;
-    j["target"] = p_.target;
-    j["pext"] = p_.loading.pext;
-    j["alpha"] = p_.alpha;
-    j["objective"] = objective_;
-    j["reduced_seconds"] = t_reduced;
-    DesignResult chosen = reduced;
-    FemPoint fem;
-    std::vector<FemPoint> history;
-    bool converged = false;
-    std::string message;
-    if (verify_) {
-      // SIGINT / SIGTERM: the running FEM cases stop with their checkpoints and the
-      // same command continues (finished runs come from the cache, the others resume).
-      StopSignals signals;
-      const VerifyResult v = verifyWithFem();
-      chosen = v.design;
-      fem = v.fem;
-      history = v.history;
-      converged = v.converged;
-      message = v.message;
-      j["rounds"] = v.rounds;
-      if (StopSignals::received()) {
-        std::fprintf(stderr, "groove optimize: interrupted; the same command continues it (FEM runs "
-                     "cached or checkpointed in %s)\n", cache_dir_.c_str());
-        return 128 + StopSignals::received();
-      }
-      if (history.empty() || !std::isfinite(fem.mu_fem)) {
-        std::cerr << "groove optimize: " << message << "\n";
-        return kExitFailure;
-      }
-      if (std::isfinite(fem.mu_error) || !fem.error_run_file.empty())
-        j["fem_error"] = {{"dx_second", error_dx_}, {"mu_M_second", orNull(fem.mu_second)},
-                          {"order", 1}, {"run_file", fem.error_run_file}};
+    if (o.history.empty() || !std::isfinite(o.fem.mu_fem)) {
+      std::cerr << "groove optimize: " << o.message << "\n";
+      return kExitFailure;
     }
-    const GrooveDesign& g = chosen.design;
+    if (std::isfinite(o.fem.mu_error) || !o.fem.error_run_file.empty())
+      j["fem_error"] = {{"dx_second", error_dx_}, {"mu_M_second", orNull(o.fem.mu_second)},
+                        {"order", 1}, {"run_file", o.fem.error_run_file}};
+    return std::nullopt;
+  }
+
+  void describe(const Outcome& o, nlohmann::json& j) const {
+    const GrooveDesign& g = o.chosen.design;
     j["design"] = {{"nx", g.nx}, {"phi", g.phi}, {"groove_width", g.grooveWidth()},
-                   {"depth", g.depth}, {"kappa", chosen.kappa}, {"L", g.L}, {"W", g.W}, {"H", g.H}};
+                   {"depth", g.depth}, {"kappa", o.chosen.kappa}, {"L", g.L}, {"W", g.W}, {"H", g.H}};
     j["mu_M_reduced"] = reducedMuM(p_, g);
-    j["sensitivity"] = chosen.sensitivity;
-    j["reduced_evaluations"] = chosen.evaluations;
-    j["mu_M_fem"] = verify_ ? orNull(fem.mu_fem) : nlohmann::json(nullptr);
-    j["mu_M_fem_error"] = verify_ ? orNull(fem.mu_error) : nlohmann::json(nullptr);
-    j["evaluations"] = verify_ ? int(history.size()) : 0;
-    if (verify_) {
-      j["converged"] = converged;
-      j["message"] = message;
-      j["fem"] = {{"dx", dx_}, {"grading", grading_}, {"dx_max", dx_max_},
-                  {"run_file", fem.run_file}, {"cache_dir", cache_dir_}, {"periodic", fem.periodic}};
-      for (const auto& h : history)
-        j["history"].push_back({{"nx", h.design.nx}, {"phi", h.design.phi}, {"depth", h.design.depth},
-                                {"mu_M_reduced", h.mu_red}, {"mu_M_fem", orNull(h.mu_fem)},
-                                {"run_file", h.run_file}});
-    }
-    // 3. Outputs: the design's mesh, the trace picture, the design JSON (last).
+    j["sensitivity"] = o.chosen.sensitivity;
+    j["reduced_evaluations"] = o.chosen.evaluations;
+    j["mu_M_fem"] = verify_ ? orNull(o.fem.mu_fem) : nlohmann::json(nullptr);
+    j["mu_M_fem_error"] = verify_ ? orNull(o.fem.mu_error) : nlohmann::json(nullptr);
+    j["evaluations"] = verify_ ? int(o.history.size()) : 0;
+    if (!verify_) return;
+    j["converged"] = o.converged;
+    j["message"] = o.message;
+    j["fem"] = {{"dx", dx_}, {"grading", grading_}, {"dx_max", dx_max_},
+                {"run_file", o.fem.run_file}, {"cache_dir", cache_dir_}, {"periodic", o.fem.periodic}};
+    for (const auto& h : o.history)
+      j["history"].push_back({{"nx", h.design.nx}, {"phi", h.design.phi}, {"depth", h.design.depth},
+                              {"mu_M_reduced", h.mu_red}, {"mu_M_fem", orNull(h.mu_fem)},
+                              {"run_file", h.run_file}});
+  }
+
+  // The design's mesh, the trace picture, the design JSON (last).
+  void writeOutputs(const Outcome& o, nlohmann::json& j) const {
+    const GrooveDesign& g = o.chosen.design;
     if (!mesh_out_.empty()) {
       MeshOptions mo;
       mo.dx = verify_ ? dx_ : std::min(dx_, (g.W / g.nx - g.grooveWidth()) / 2);
@@ -320,36 +350,36 @@ class OptimizeCommand : public Command {
     if (verify_ && !plot_.empty()) {
       const std::string script = plotTraceScript();
       if (!script.empty() && fs::exists("/usr/bin/python3")) {
-        const std::string cmd = "/usr/bin/python3 '" + script + "' '" + fem.run_file + "' --out '" +
+        const std::string cmd = "/usr/bin/python3 '" + script + "' '" + o.fem.run_file + "' --out '" +
                                 plot_ + "' >/dev/null 2>&1";
-        if (std::system(cmd.c_str()) == 0) j["plot"] = plot_;
-        else say("warning: the trace plot failed (" + cmd + ")");
+        if (std::system(cmd.c_str()) == 0)
+          j["plot"] = plot_;
+        else
+          say("warning: the trace plot failed (" + cmd + ")");
       }
     }
-    {
-      const std::string tmp = out_ + ".tmp";
-      std::ofstream(tmp) << j.dump(2) << "\n";
-      fs::rename(tmp, out_);
-    }
-    if (json_) std::cout << j.dump(2) << "\n";
-    else {
-      std::printf("design for mu_M = %.4f at P_ext = %.4g (alpha %.4g, objective %s):\n", p_.target,
-                  p_.loading.pext, p_.alpha, objective_.c_str());
-      std::printf("  n_x %d, groove width l_g %.6f (phi %.6f), depth d %.6f, kappa %.6f\n", g.nx,
-                  g.grooveWidth(), g.phi, g.depth, chosen.kappa);
-      std::printf("  reduced model mu_M %.6f (search %.1f ms)\n", reducedMuM(p_, g), 1e3 * t_reduced);
-      if (verify_)
-        std::printf("  FEM mu_M %.6f %s at dx = %.4g after %zu evaluation(s): %s\n", fem.mu_fem,
-                    std::isfinite(fem.mu_error)
-                        ? ("+- " + num(fem.mu_error).substr(0, 6) + " (discretisation)").c_str()
-                        : "(no error bar: --error-dx 0)",
-                    dx_, history.size(), message.c_str());
-      std::printf("  written: %s\n", out_.c_str());
-    }
-    return verify_ && !converged ? kExitFailure : 0;
+    const std::string tmp = out_ + ".tmp";
+    std::ofstream(tmp) << j.dump(2) << "\n";
+    fs::rename(tmp, out_);
   }
 
- private:
+  void printSummary(const Outcome& o) const {
+    const GrooveDesign& g = o.chosen.design;
+    std::printf("design for mu_M = %.4f at P_ext = %.4g (alpha %.4g, objective %s):\n", p_.target,
+                p_.loading.pext, p_.alpha, objective_.c_str());
+    std::printf("  n_x %d, groove width l_g %.6f (phi %.6f), depth d %.6f, kappa %.6f\n", g.nx,
+                g.grooveWidth(), g.phi, g.depth, o.chosen.kappa);
+    std::printf("  reduced model mu_M %.6f (search %.1f ms)\n", reducedMuM(p_, g), 1e3 * o.t_reduced);
+    if (verify_) {
+      const std::string bar = std::isfinite(o.fem.mu_error)
+                                  ? "+- " + num(o.fem.mu_error).substr(0, 6) + " (discretisation)"
+                                  : "(no error bar: --error-dx 0)";
+      std::printf("  FEM mu_M %.6f %s at dx = %.4g after %zu evaluation(s): %s\n", o.fem.mu_fem, bar.c_str(),
+                  dx_, o.history.size(), o.message.c_str());
+    }
+    std::printf("  written: %s\n", out_.c_str());
+  }
+
   void say(const std::string& s) const {
     if (!json_ || isatty(STDERR_FILENO)) logLine("%s", s.c_str());
   }

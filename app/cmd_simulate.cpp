@@ -128,6 +128,13 @@ void SimulateCommand::declareWithoutCommandLine() {
 
 void SimulateCommand::declare(ParamRegistry& r) {
   addBlockParameters(r, loading_, design_, material_, friction_);
+  declareMesh(r);
+  declareRelaxation(r);
+  declareIntegrator(r);
+  declareRunAndOutput(r);
+}
+
+void SimulateCommand::declareMesh(ParamRegistry& r) {
   r.add("mesh", "dx", &mesh_.dx,
         "cell size at the contact face and plate edge (0: the default mesh: H/12, or finer "
         "where the pillars need two cells, graded by 1.2 up to H/4)", "length");
@@ -144,6 +151,9 @@ void SimulateCommand::declare(ParamRegistry& r) {
         "groups volume, contact (z = 0), top, plate, symmetry for a half model (docs/meshes.md); "
         "the mesh fixes L, W, H, nx, phi and depth, and a design flag given must agree with it"))
     o->type_name("FILE");
+}
+
+void SimulateCommand::declareRelaxation(ParamRegistry& r) {
   r.add("contact", "normal-contact", &normal_contact_,
         "the contact's normal condition: unilateral (u_z >= 0, a node pulled off the substrate "
         "opens) or bilateral (u_z = 0 always; a node in tension carries no friction)");
@@ -157,6 +167,9 @@ void SimulateCommand::declare(ParamRegistry& r) {
   r.add("relaxation", "relax-time", &explicit_.t_hold,
         "after the relaxation, hold the plate still this long while the block evolves under the "
         "friction law, then push (a dynamic relaxation under the regularised law; 0: none)", "time");
+}
+
+void SimulateCommand::declareIntegrator(ParamRegistry& r) {
   r.add("integrator", "integrator", &integrator_,
         "time integrator: implicit (TR-BDF2, adaptive) or explicit (the reference)");
   r.add("integrator", "tol", &implicit_.tol, "implicit: relative local-error tolerance", "-");
@@ -200,6 +213,9 @@ void SimulateCommand::declare(ParamRegistry& r) {
         "-");
   r.add("integrator", "t-ramp", &explicit_.t_ramp,
         "time over which the plate accelerates to V (-1: eta_t/E1)", "time");
+}
+
+void SimulateCommand::declareRunAndOutput(ParamRegistry& r) {
   r.add("run", "slip-threshold", &slip_threshold_,
         "S~ and S_c count a contact node as slipping above this speed (0: v_e, the end of the "
         "law's static branch, as the paper does; a bulk slip is S~ reaching 1)", "velocity");
@@ -446,6 +462,43 @@ int SimulateCommand::run() {
 }
 
 void SimulateCommand::report(const RunResult& r) const {
+  const nlohmann::json j = summary(r);
+  if (j.contains("implicit"))
+    logDetail("implicit: %s", j["implicit"].dump().c_str());
+  if (json_)
+    std::cout << j.dump(2) << "\n";
+  else if (!quiet_)
+    printSummary(r, j);
+}
+
+namespace {
+
+// The implicit integrator's counts and times, and the run's memory.
+void implicitSummary(const MeshRunResult& m, nlohmann::json& j) {
+  const ImplicitStats& is = m.implicit_stats;
+  j["implicit"] = {{"accepted", is.accepted}, {"rejected", is.rejected},
+                   {"newton_iterations", is.newton_iterations},
+                   {"factorizations", is.factorizations},
+                   {"factorizations_ahead", is.factorizations_ahead}, {"lu", is.lu},
+                   {"contact_switches", is.contact_switches},
+                   {"stages", is.stages}, {"solves", is.solves},
+                   {"face_solver", m.face_solver}, {"krylov_iterations", is.krylov_iterations},
+                   {"reached_stages", is.reached_stages}, {"reach_iterations", is.reach_iterations},
+                   {"reach_fallbacks", is.reach_fallbacks},
+                   {"seconds", {{"factor", is.t_factor}, {"factor_wait", is.t_factor_wait},
+                                {"lu", is.t_lu}, {"newton", is.t_newton},
+                                {"solve", is.t_solve}, {"step", is.t_step}}}};
+  j["memory"] = {{"estimate_mb", m.memory.estimateMB()}, {"peak_rss_mb", m.peak_rss_mb},
+                 {"limit_mb", m.memory.limit_mb}, {"factor_mb", m.memory.factor_mb},
+                 {"cache", m.memory.cache}};
+  // What an accepted step costs (rejected tries included), in solves with a cached factor.
+  if (is.solves > 0 && is.accepted > 0 && is.t_solve > 0)
+    j["implicit"]["step_cost_solves"] = (is.t_step / is.accepted) / (is.t_solve / is.solves);
+}
+
+}  // namespace
+
+nlohmann::json SimulateCommand::summary(const RunResult& r) const {
   const MeshRunResult& m = r.first;
   const Energies& e = m.energies;
   nlohmann::json j;
@@ -474,25 +527,7 @@ void SimulateCommand::report(const RunResult& r) const {
     j["dt"] = m.dt;
     j["stable_dt"] = {{"bulk", m.stable.bulk}, {"friction", m.stable.friction}};
   } else {
-    const ImplicitStats& is = m.implicit_stats;
-    j["implicit"] = {{"accepted", is.accepted}, {"rejected", is.rejected},
-                     {"newton_iterations", is.newton_iterations},
-                     {"factorizations", is.factorizations},
-                     {"factorizations_ahead", is.factorizations_ahead}, {"lu", is.lu},
-                     {"contact_switches", is.contact_switches},
-                     {"stages", is.stages}, {"solves", is.solves},
-                     {"face_solver", m.face_solver}, {"krylov_iterations", is.krylov_iterations},
-                     {"reached_stages", is.reached_stages}, {"reach_iterations", is.reach_iterations},
-                     {"reach_fallbacks", is.reach_fallbacks},
-                     {"seconds", {{"factor", is.t_factor}, {"factor_wait", is.t_factor_wait},
-                                  {"lu", is.t_lu}, {"newton", is.t_newton},
-                                  {"solve", is.t_solve}, {"step", is.t_step}}}};
-    j["memory"] = {{"estimate_mb", m.memory.estimateMB()}, {"peak_rss_mb", m.peak_rss_mb},
-                   {"limit_mb", m.memory.limit_mb}, {"factor_mb", m.memory.factor_mb},
-                   {"cache", m.memory.cache}};
-    // What an accepted step costs (rejected tries included), in solves with a cached factor.
-    if (is.solves > 0 && is.accepted > 0 && is.t_solve > 0)
-      j["implicit"]["step_cost_solves"] = (is.t_step / is.accepted) / (is.t_solve / is.solves);
+    implicitSummary(m, j);
   }
   j["nodes"] = m.nodes;
   j["tetrahedra"] = m.tetrahedra;
@@ -513,20 +548,18 @@ void SimulateCommand::report(const RunResult& r) const {
     j["events"].push_back({{"U", ev.U}, {"mu_peak", ev.mu_peak}, {"S_c", ev.S_c},
                            {"S_onset", ev.S_onset}, {"brp_count", ev.brp_count}});
   if (!out_.empty()) j["out"] = out_;
-  if (j.contains("implicit"))
-    logDetail("implicit: %s", j["implicit"].dump().c_str());
-  if (json_) {
-    std::cout << j.dump(2) << "\n";
-    return;
-  }
-  if (quiet_) return;
+  return j;
+}
+
+void SimulateCommand::printSummary(const RunResult& r, const nlohmann::json& j) const {
+  const MeshRunResult& m = r.first;
   const double L = design_.design.L;
   std::printf("%s after %ld steps, %.1f s: cycles %d, periodic %s, mu_M %s, S_c %s\n",
               m.sim.stop_reason.c_str(), m.sim.steps, m.sim.wall_s, m.cycles, m.periodic ? "yes" : "no",
               j["mu_M"].dump().c_str(), j["S_c"].dump().c_str());
   for (const auto& ev : m.events)
     std::printf("  bulk slip at U/L = %.4e: mu_peak %.5f, S_c %.4f\n", ev.U / L, ev.mu_peak, ev.S_c);
-  std::printf("  energy balance residual %.2e of the plate work\n", e.relativeResidual());
+  std::printf("  energy balance residual %.2e of the plate work\n", m.energies.relativeResidual());
   if (error_estimate_)
     std::printf("  mu_M = %s +- %.2g (discretisation, from dx = %.4g and %.4g, order %.2g)\n",
                 j["mu_M"].dump().c_str(), r.mu_M_error, mesh_.dx, second_.dx, error_order_);

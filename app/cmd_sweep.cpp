@@ -69,6 +69,93 @@ std::string csvField(const std::string& v) {
   return q + "\"";
 }
 
+// [sweep]: mode, out, samples, seed.
+void readHeader(const toml::table* sw, Sweep& s) {
+  if (sw)
+    for (const auto& [k, v] : *sw) {
+      const std::string key(k.str());
+      if (key == "mode") {
+        s.mode = valueText(v, "sweep.mode");
+      } else if (key == "out") {
+        s.out = valueText(v, "sweep.out");
+      } else if (key == "samples") {
+        require("sweep.samples", v.is_integer(), "must be an integer");
+        s.samples = int(*v.value<long long>());
+      } else if (key == "seed") {
+        require("sweep.seed", v.is_integer(), "must be an integer");
+        s.seed = *v.value<long long>();
+      } else {
+        throw ParameterError("sweep." + key,
+                             "unknown key 'sweep." + key + "' (allowed: mode, out, samples, seed)");
+      }
+    }
+  require("sweep.mode", s.mode == "grid" || s.mode == "list" || s.mode == "lhs",
+          "must be 'grid', 'list' or 'lhs'");
+}
+
+// [grid]: the cartesian product of the value lists, over the base.
+std::vector<CaseInputs> gridCases(const toml::table* g, const CaseInputs& base) {
+  require("grid", g && !g->empty(), "mode 'grid' needs a [grid] table of value lists");
+  std::vector<CaseInputs> cases = {base};
+  for (const auto& [k, v] : *g) {
+    const std::string name(k.str());
+    auto* arr = v.as_array();
+    require("grid." + name, arr && !arr->empty(), "must be a non-empty list of values");
+    std::vector<CaseInputs> next;
+    for (const auto& c : cases)
+      for (const auto& x : *arr) {
+        CaseInputs n = c;
+        n[name] = valueText(x, "grid." + name);
+        next.push_back(n);
+      }
+    cases = std::move(next);
+  }
+  return cases;
+}
+
+// [[case]]: one table per case, over the base.
+std::vector<CaseInputs> listCases(const toml::array* arr, const CaseInputs& base) {
+  require("case", arr && !arr->empty(), "mode 'list' needs [[case]] tables");
+  std::vector<CaseInputs> cases;
+  for (const auto& c : *arr) {
+    auto* ct = c.as_table();
+    require("case", ct != nullptr, "every [[case]] must be a table");
+    CaseInputs n = base;
+    for (const auto& [k, v] : *ct) n[std::string(k.str())] = valueText(v, "case." + std::string(k.str()));
+    cases.push_back(n);
+  }
+  return cases;
+}
+
+// [lhs]: a Latin hypercube of `samples` cases over the [min, max] ranges: one
+// sample per stratum, the strata shuffled independently per parameter.
+std::vector<CaseInputs> lhsCases(const toml::table* l, const CaseInputs& base, int samples, long long seed) {
+  require("lhs", l && !l->empty(), "mode 'lhs' needs an [lhs] table of [min, max] ranges");
+  require("sweep.samples", samples >= 1 && samples <= 100000, "must be in [1, 100000]");
+  std::mt19937_64 rng(static_cast<std::uint64_t>(seed));
+  std::vector<CaseInputs> cases(samples, base);
+  for (const auto& [k, v] : *l) {
+    const std::string name(k.str());
+    auto* arr = v.as_array();
+    require("lhs." + name, arr && arr->size() == 2 && (*arr)[0].is_number() && (*arr)[1].is_number(),
+            "must be [min, max]");
+    const double lo = *(*arr)[0].value<double>(), hi = *(*arr)[1].value<double>();
+    require("lhs." + name, std::isfinite(lo) && std::isfinite(hi) && lo <= hi, "needs finite min <= max");
+    const bool integer = (*arr)[0].is_integer() && (*arr)[1].is_integer();
+    std::vector<int> strata(samples);
+    for (int i = 0; i < samples; ++i) strata[i] = i;
+    std::shuffle(strata.begin(), strata.end(), rng);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (int i = 0; i < samples; ++i) {
+      const double x = lo + (hi - lo) * (strata[i] + u(rng)) / samples;
+      char buf[32];
+      if (integer) std::snprintf(buf, sizeof buf, "%lld", (long long)std::llround(x));
+      cases[i][name] = integer ? std::string(buf) : shortest(x);
+    }
+  }
+  return cases;
+}
+
 Sweep readSweep(const std::string& path) {
   toml::table t;
   try {
@@ -83,81 +170,17 @@ Sweep readSweep(const std::string& path) {
     require("config", k == "sweep" || k == "base" || k == "grid" || k == "case" || k == "lhs",
             "unknown table '" + std::string(k.str()) + "' (allowed: sweep, base, grid, case, lhs)");
   Sweep s;
-  if (auto* sw = t["sweep"].as_table()) {
-    for (const auto& [k, v] : *sw) {
-      const std::string key(k.str());
-      if (key == "mode") s.mode = valueText(v, "sweep.mode");
-      else if (key == "out") s.out = valueText(v, "sweep.out");
-      else if (key == "samples") {
-        require("sweep.samples", v.is_integer(), "must be an integer");
-        s.samples = int(*v.value<long long>());
-      } else if (key == "seed") {
-        require("sweep.seed", v.is_integer(), "must be an integer");
-        s.seed = *v.value<long long>();
-      } else throw ParameterError("sweep." + key, "unknown key 'sweep." + key + "' (allowed: mode, out, samples, seed)");
-    }
-  }
-  require("sweep.mode", s.mode == "grid" || s.mode == "list" || s.mode == "lhs",
-          "must be 'grid', 'list' or 'lhs'");
+  readHeader(t["sweep"].as_table(), s);
   CaseInputs base;
   if (auto* b = t["base"].as_table())
     for (const auto& [k, v] : *b) base[std::string(k.str())] = valueText(v, "base." + std::string(k.str()));
   require("base", !base.count("out"), "'out' is set per case by the sweep");
-
-  if (s.mode == "grid") {
-    auto* g = t["grid"].as_table();
-    require("grid", g && !g->empty(), "mode 'grid' needs a [grid] table of value lists");
-    s.cases = {base};
-    for (const auto& [k, v] : *g) {
-      const std::string name(k.str());
-      auto* arr = v.as_array();
-      require("grid." + name, arr && !arr->empty(), "must be a non-empty list of values");
-      std::vector<CaseInputs> next;
-      for (const auto& c : s.cases)
-        for (const auto& x : *arr) {
-          CaseInputs n = c;
-          n[name] = valueText(x, "grid." + name);
-          next.push_back(n);
-        }
-      s.cases = std::move(next);
-    }
-  } else if (s.mode == "list") {
-    auto* arr = t["case"].as_array();
-    require("case", arr && !arr->empty(), "mode 'list' needs [[case]] tables");
-    for (const auto& c : *arr) {
-      auto* ct = c.as_table();
-      require("case", ct != nullptr, "every [[case]] must be a table");
-      CaseInputs n = base;
-      for (const auto& [k, v] : *ct) n[std::string(k.str())] = valueText(v, "case." + std::string(k.str()));
-      s.cases.push_back(n);
-    }
-  } else {
-    auto* l = t["lhs"].as_table();
-    require("lhs", l && !l->empty(), "mode 'lhs' needs an [lhs] table of [min, max] ranges");
-    require("sweep.samples", s.samples >= 1 && s.samples <= 100000, "must be in [1, 100000]");
-    std::mt19937_64 rng(static_cast<std::uint64_t>(s.seed));
-    s.cases.assign(s.samples, base);
-    for (const auto& [k, v] : *l) {
-      const std::string name(k.str());
-      auto* arr = v.as_array();
-      require("lhs." + name, arr && arr->size() == 2 && (*arr)[0].is_number() && (*arr)[1].is_number(),
-              "must be [min, max]");
-      const double lo = *(*arr)[0].value<double>(), hi = *(*arr)[1].value<double>();
-      require("lhs." + name, std::isfinite(lo) && std::isfinite(hi) && lo <= hi, "needs finite min <= max");
-      const bool integer = (*arr)[0].is_integer() && (*arr)[1].is_integer();
-      // One sample per stratum, strata shuffled independently per parameter.
-      std::vector<int> strata(s.samples);
-      for (int i = 0; i < s.samples; ++i) strata[i] = i;
-      std::shuffle(strata.begin(), strata.end(), rng);
-      std::uniform_real_distribution<double> u(0.0, 1.0);
-      for (int i = 0; i < s.samples; ++i) {
-        const double x = lo + (hi - lo) * (strata[i] + u(rng)) / s.samples;
-        char buf[32];
-        if (integer) std::snprintf(buf, sizeof buf, "%lld", (long long)std::llround(x));
-        s.cases[i][name] = integer ? std::string(buf) : shortest(x);
-      }
-    }
-  }
+  if (s.mode == "grid")
+    s.cases = gridCases(t["grid"].as_table(), base);
+  else if (s.mode == "list")
+    s.cases = listCases(t["case"].as_array(), base);
+  else
+    s.cases = lhsCases(t["lhs"].as_table(), base, s.samples, s.seed);
   require("sweep", !s.cases.empty(), "no cases");
   return s;
 }
@@ -214,38 +237,14 @@ class SweepCommand : public Command {
       ~Finalize() { if (on) MPI_Finalize(); }
     } finalize{mpi};
 #endif
-    int shard_k = 0, shard_n = 1;
-    if (!shard_.empty()) {
-      const auto slash = shard_.find('/');
-      try {
-        require("shard", slash != std::string::npos, "must be K/N");
-        shard_k = std::stoi(shard_.substr(0, slash));
-        shard_n = std::stoi(shard_.substr(slash + 1));
-      } catch (const std::logic_error&) {
-        throw ParameterError("shard", "parameter 'shard' = '" + shard_ + "' must be K/N");
-      }
-      require("shard", shard_n >= 1 && shard_k >= 0 && shard_k < shard_n, "must be K/N with 0 <= K < N");
-    }
+    const auto [shard_k, shard_n] = shard();
     // Every rank validates every case before any work (a bad case: exit 2, nothing run).
     Sweep s = readSweep(config_);
     if (!out_.empty()) s.out = out_;
     const fs::path dir(s.out);
-    require("out", !fs::exists(dir) || fs::is_directory(dir), "'" + s.out + "' is not a directory");
-    if (!fs::exists(dir)) {  // created with its parents: the nearest existing one must be writable
-      fs::path up = fs::absolute(dir).parent_path();
-      while (!fs::exists(up)) up = up.parent_path();
-      require("out", fs::is_directory(up) && access(up.c_str(), W_OK) == 0,
-              "'" + up.string() + "' is not a writable directory");
-    }
+    checkOut(dir);
     RunCache cache(s.out);
-    std::vector<std::string> keys;
-    for (std::size_t i = 0; i < s.cases.size(); ++i) {
-      try {
-        keys.push_back(cache.key(s.cases[i]));
-      } catch (const ParameterError& e) {
-        throw ParameterError(e.parameter(), "case " + std::to_string(i) + ": " + e.what());
-      }
-    }
+    const std::vector<std::string> keys = caseKeys(cache, s);
     if (dry_) {
       if (rank == 0)
         for (std::size_t i = 0; i < s.cases.size(); ++i)
@@ -268,32 +267,81 @@ class SweepCommand : public Command {
                    " S_c " + shortest(results[i].S_c) +
                    (results[i].message.empty() ? "" : " -- " + results[i].message));
     };
-    auto interrupted = [&] {
-      if (!StopSignals::received() &&
-          std::none_of(results.begin(), results.end(), [](const CaseResult& r) { return r.status == "interrupted"; }))
-        return 0;
-      std::fprintf(stderr, "sweep: interrupted; the same command continues it\n");
-      return 128 + (StopSignals::received() ? StopSignals::received() : 2);
-    };
     if (size == 1) {
       std::vector<std::size_t> mine;  // every case, or the shard's
       for (std::size_t i = shard_k; i < s.cases.size(); i += shard_n) mine.push_back(i);
       const RunScheduler scheduler;
       scheduler.run(int(mine.size()), [&](int k) { runCase(mine[std::size_t(k)]); }, jobs_);
-      if (const int status = interrupted()) return status;
+      if (const int status = interrupted(results)) return status;
       if (shard_n > 1) return 0;  // the index is the unsharded sweep's job
     } else {
 #ifdef GROOVE_HAVE_MPI
       masterWorker(rank, size, s.cases.size(), runCase);
-      if (const int status = interrupted()) return status;
+      if (const int status = interrupted(results)) return status;
 #endif
     }
     if (rank != 0) return 0;
-    // The index from the run files (the workers' results live there).
+    return report(dir, s, keys, cache, results, t0, size);
+  }
+
+ private:
+  // --shard K/N (0/1 without it).
+  std::pair<int, int> shard() const {
+    if (shard_.empty()) return {0, 1};
+    int k = 0, n = 1;
+    const auto slash = shard_.find('/');
+    try {
+      require("shard", slash != std::string::npos, "must be K/N");
+      k = std::stoi(shard_.substr(0, slash));
+      n = std::stoi(shard_.substr(slash + 1));
+    } catch (const std::logic_error&) {
+      throw ParameterError("shard", "parameter 'shard' = '" + shard_ + "' must be K/N");
+    }
+    require("shard", n >= 1 && k >= 0 && k < n, "must be K/N with 0 <= K < N");
+    return {k, n};
+  }
+
+  // The output directory exists, or can be created with its parents.
+  static void checkOut(const fs::path& dir) {
+    require("out", !fs::exists(dir) || fs::is_directory(dir), "'" + dir.string() + "' is not a directory");
+    if (fs::exists(dir)) return;
+    fs::path up = fs::absolute(dir).parent_path();
+    while (!fs::exists(up)) up = up.parent_path();
+    require("out", fs::is_directory(up) && access(up.c_str(), W_OK) == 0,
+            "'" + up.string() + "' is not a writable directory");
+  }
+
+  // Each case's cache key, which also validates its inputs.
+  static std::vector<std::string> caseKeys(const RunCache& cache, const Sweep& s) {
+    std::vector<std::string> keys;
+    for (std::size_t i = 0; i < s.cases.size(); ++i) {
+      try {
+        keys.push_back(cache.key(s.cases[i]));
+      } catch (const ParameterError& e) {
+        throw ParameterError(e.parameter(), "case " + std::to_string(i) + ": " + e.what());
+      }
+    }
+    return keys;
+  }
+
+  // A stop request, or a case stopped by one: the exit status that says so (0: none).
+  static int interrupted(const std::vector<CaseResult>& results) {
+    const auto stopped = [](const CaseResult& r) { return r.status == "interrupted"; };
+    if (!StopSignals::received() && std::none_of(results.begin(), results.end(), stopped)) return 0;
+    std::fprintf(stderr, "sweep: interrupted; the same command continues it\n");
+    return 128 + (StopSignals::received() ? StopSignals::received() : 2);
+  }
+
+  // The index from the run files (the workers' results live there), the summary
+  // line, and the JSON with --json.
+  int report(const fs::path& dir, const Sweep& s, const std::vector<std::string>& keys, const RunCache& cache,
+             std::vector<CaseResult>& results, std::chrono::steady_clock::time_point t0, int ranks) const {
     for (std::size_t i = 0; i < s.cases.size(); ++i)
       if (results[i].key.empty()) {
-        if (auto r = cache.lookup(keys[i])) results[i] = *r;
-        else results[i] = CaseResult{keys[i], "", "failed", "no run file", NAN, NAN, 0, 0, 0};
+        if (auto r = cache.lookup(keys[i]))
+          results[i] = *r;
+        else
+          results[i] = CaseResult{keys[i], "", "failed", "no run file", NAN, NAN, 0, 0, 0};
         if (results[i].status == "cached") results[i].status = "done";
       }
     writeIndex(dir, s, keys, results);
@@ -301,12 +349,12 @@ class SweepCommand : public Command {
     int failed = 0;
     for (const auto& r : results) failed += r.status == "failed";
     logLine("sweep: %zu cases (%d failed) in %.1f s on %d rank(s); index %s", s.cases.size(), failed, wall,
-            size, (dir / "index.csv").c_str());
+            ranks, (dir / "index.csv").c_str());
     if (json_) {
       nlohmann::json j;
       j["out"] = s.out;
       j["wall_s"] = wall;
-      j["ranks"] = size;
+      j["ranks"] = ranks;
       for (std::size_t i = 0; i < results.size(); ++i)
         j["cases"].push_back({{"key", keys[i]}, {"status", results[i].status},
                               {"mu_M", nan2null(results[i].mu_M)}, {"S_c", nan2null(results[i].S_c)},
@@ -316,7 +364,6 @@ class SweepCommand : public Command {
     return failed ? kExitFailure : 0;
   }
 
- private:
   // sweep --write-config: [sweep] with its values, [base] spelled out (baseTemplate),
   // and the file's [grid], [[case]] or [lhs] as they are (an example grid without a file).
   void writeTemplate() const {

@@ -36,11 +36,17 @@ class SimulateCommand : public Command {
   ParamRegistry& registry() { return *reg_; }
 
  private:
-  void declare(ParamRegistry& r);
+  void declare(ParamRegistry& r);  // the groups below, in the order of --help
+  void declareMesh(ParamRegistry& r);
+  void declareRelaxation(ParamRegistry& r);
+  void declareIntegrator(ParamRegistry& r);
+  void declareRunAndOutput(ParamRegistry& r);
   void validateAll();
   AttributeMap attributes() const;
   void adoptResumeInputs();
   void report(const RunResult& r) const;
+  nlohmann::json summary(const RunResult& r) const;
+  void printSummary(const RunResult& r, const nlohmann::json& j) const;
 
   std::unique_ptr<ParamRegistry> reg_;
   Material material_;

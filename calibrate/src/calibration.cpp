@@ -115,9 +115,12 @@ ModelValues reducedModelAt(const Material& m, const Friction& f, double pext, do
   return reducedModelAtKappa(m, f, pext, L, H, kappa(phi, depth, H, alpha), alpha);
 }
 
-CalibrationResult calibrateAlpha(const std::vector<CalibrationPoint>& points, const Material& m,
-                                 const Friction& f, const CalibrationOptions& opt) {
-  // 1. Inputs.
+namespace {
+
+// Inputs: valid points, at least 2, and whether alpha enters kappa at any of them
+// (returns true where it does not, which --allow-flat must accept).
+bool checkInputs(const std::vector<CalibrationPoint>& points, const Material& m, const Friction& f,
+                 const CalibrationOptions& opt) {
   m.validate();
   f.validate();
   opt.validate();
@@ -132,111 +135,121 @@ CalibrationResult calibrateAlpha(const std::vector<CalibrationPoint>& points, co
         "every point has kappa = 0 (phi = 0 or d = 0), where alpha does not enter kappa: the "
         "groove model's alpha is not determined (it enters S_c* only as the product "
         "alpha v_c H; --allow-flat fits that product anyway)");
+  return kappa_free;
+}
 
-  // 2. The problem: one residual block per point and fitted quantity, so that a
-  // robust loss down-weights one bad measurement, not a whole point.
-  const bool fit_mu = opt.fit != FitQuantity::Sc, fit_sc = opt.fit != FitQuantity::MuM;
-  std::vector<Residual> residuals;
-  for (const auto& p : points) {
-    if (fit_mu) residuals.push_back({p, m, f, true, effectiveWeight(p, true, opt)});
-    if (fit_sc) residuals.push_back({p, m, f, false, effectiveWeight(p, false, opt)});
+// The least-squares problem in alpha: one residual block per point and fitted
+// quantity, so that a robust loss down-weights one bad measurement, not a whole point.
+class AlphaProblem {
+ public:
+  AlphaProblem(const std::vector<CalibrationPoint>& points, const Material& m, const Friction& f,
+               const CalibrationOptions& opt)
+      : opt_(opt) {
+    for (const auto& p : points) {
+      if (opt.fit != FitQuantity::Sc) residuals_.push_back({p, m, f, true, effectiveWeight(p, true, opt)});
+      if (opt.fit != FitQuantity::MuM) residuals_.push_back({p, m, f, false, effectiveWeight(p, false, opt)});
+    }
+    ceres::LossFunction* loss = nullptr;  // shared; the problem deletes it once
+    if (opt.loss == RobustLoss::Huber) loss = new ceres::HuberLoss(opt.loss_scale);
+    if (opt.loss == RobustLoss::Cauchy) loss = new ceres::CauchyLoss(opt.loss_scale);
+    for (const auto& r : residuals_)
+      problem_.AddResidualBlock(new ceres::AutoDiffCostFunction<Residual, 1, 1>(new Residual(r)), loss,
+                                &alpha_);
+    problem_.SetParameterLowerBound(&alpha_, 0, opt.alpha_min);
+    problem_.SetParameterUpperBound(&alpha_, 0, opt.alpha_max);
   }
-  double alpha = 0.2;
-  ceres::Problem problem;
-  ceres::LossFunction* loss = nullptr;  // shared; the problem deletes it once
-  if (opt.loss == RobustLoss::Huber) loss = new ceres::HuberLoss(opt.loss_scale);
-  if (opt.loss == RobustLoss::Cauchy) loss = new ceres::CauchyLoss(opt.loss_scale);
-  for (const auto& r : residuals)
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Residual, 1, 1>(new Residual(r)),
-                             loss, &alpha);
-  problem.SetParameterLowerBound(&alpha, 0, opt.alpha_min);
-  problem.SetParameterUpperBound(&alpha, 0, opt.alpha_max);
 
-  // 3. Start from the best of a log-spaced scan: the kink of kappa at d = alpha H
-  // and the cap S_c <= 1 can leave local minima a local solver would settle in.
-  auto cost = [&](double a) {
-    alpha = a;
-    double c = 0;
-    problem.Evaluate(ceres::Problem::EvaluateOptions(), &c, nullptr, nullptr, nullptr);
-    return c;
-  };
-  double best = opt.alpha_min, best_cost = INFINITY;
-  constexpr int kScan = 64;
-  for (int k = 0; k < kScan; ++k) {
-    const double a = opt.alpha_min * std::pow(opt.alpha_max / opt.alpha_min, k / double(kScan - 1));
-    const double c = cost(a);
-    if (c < best_cost) best = a, best_cost = c;
+  // Starts from the best of a log-spaced scan (the kink of kappa at d = alpha H and
+  // the cap S_c <= 1 can leave local minima a local solver would settle in), then
+  // solves.
+  ceres::Solver::Summary solve() {
+    double best = opt_.alpha_min, best_cost = INFINITY;
+    constexpr int kScan = 64;
+    for (int k = 0; k < kScan; ++k) {
+      const double a = opt_.alpha_min * std::pow(opt_.alpha_max / opt_.alpha_min, k / double(kScan - 1));
+      const double c = cost(a);
+      if (c < best_cost) best = a, best_cost = c;
+    }
+    alpha_ = best;
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::DENSE_QR;
+    so.logging_type = ceres::SILENT;
+    so.minimizer_progress_to_stdout = false;
+    so.function_tolerance = 1e-15;
+    so.gradient_tolerance = 1e-16;
+    so.parameter_tolerance = 1e-14;
+    so.max_num_iterations = 200;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem_, &summary);
+    if (!summary.IsSolutionUsable())
+      throw std::runtime_error("Ceres found no usable solution: " + summary.message);
+    return summary;
   }
-  alpha = best;
 
-  // 4. Solve.
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.logging_type = ceres::SILENT;
-  so.minimizer_progress_to_stdout = false;
-  so.function_tolerance = 1e-15;
-  so.gradient_tolerance = 1e-16;
-  so.parameter_tolerance = 1e-14;
-  so.max_num_iterations = 200;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  if (!summary.IsSolutionUsable())
-    throw std::runtime_error("Ceres found no usable solution: " + summary.message);
-
-  CalibrationResult res;
-  res.alpha = alpha;
-  res.iterations = int(summary.iterations.size());
-  res.n_points = int(points.size());
-  res.n_residuals = int(residuals.size());
-  res.dof = res.n_residuals - 1;
-
-  // 5. Identifiability: the raw (not robustified) sensitivity of the residuals to a
-  // relative change of alpha, d r / d ln alpha, by forward-mode differentiation.
-  double sens2 = 0, w2 = 0, rss = 0;
-  for (const auto& r : residuals) {
-    using J = ceres::Jet<double, 1>;
-    const J a(alpha, 0);
-    J out;
-    r(&a, &out);
-    sens2 += std::pow(out.v[0] * alpha, 2);
-    w2 += r.w * r.w;
-    rss += out.a * out.a;
-  }
-  auto saturated = [&] {
-    for (const auto& p : points)
-      if (reducedModelAt(m, f, p.pext, p.phi, p.depth, p.L, p.H, alpha).S_c_star < 1.0) return false;
-    return true;
-  };
-  if (!(std::sqrt(sens2) > 1e-9 * std::sqrt(w2))) {
-    if (saturated())
-      throw NotIdentifiable("S_c* >= 1 at every point for alpha near " + std::to_string(alpha) +
+  // The raw (not robustified) sensitivity of the residuals to a relative change of
+  // alpha, d r / d ln alpha, by forward-mode differentiation: throws where alpha is
+  // not determined. Returns the raw residual sum of squares.
+  double checkIdentifiable(const std::vector<CalibrationPoint>& points, const Material& m,
+                           const Friction& f) const {
+    double sens2 = 0, w2 = 0, rss = 0;
+    for (const auto& r : residuals_) {
+      using J = ceres::Jet<double, 1>;
+      const J a(alpha_, 0);
+      J out;
+      r(&a, &out);
+      sens2 += std::pow(out.v[0] * alpha_, 2);
+      w2 += r.w * r.w;
+      rss += out.a * out.a;
+    }
+    if (std::sqrt(sens2) > 1e-9 * std::sqrt(w2)) return rss;
+    const bool saturated = std::all_of(points.begin(), points.end(), [&](const CalibrationPoint& p) {
+      return !(reducedModelAt(m, f, p.pext, p.phi, p.depth, p.L, p.H, alpha_).S_c_star < 1.0);
+    });
+    if (saturated)
+      throw NotIdentifiable("S_c* >= 1 at every point for alpha near " + std::to_string(alpha_) +
                             ": there the model gives S_c = 1 and mu_M = mu_S whatever alpha is");
     throw NotIdentifiable("the residuals do not change with alpha");
   }
 
-  // 6. Standard error: Ceres' (J^T J)^-1 is for unit residual variance; scale it by
-  // s^2 = 2 cost / (n - 1) (= RSS / (n - 1) without a robust loss).
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  ceres::Covariance covariance(co);
-  double c_aa = 0;
-  if (!covariance.Compute(std::vector<const double*>{&alpha}, &problem) ||
-      !covariance.GetCovarianceBlock(&alpha, &alpha, &c_aa) || !(c_aa > 0) || !finite(c_aa))
-    throw NotIdentifiable("the covariance of alpha is rank-deficient");
-  res.s2 = 2.0 * summary.final_cost / res.dof;
-  res.std_error = std::sqrt(res.s2 * c_aa);
-  res.t975 = studentTQuantile(0.975, res.dof);
-  res.ci95_lo = alpha - res.t975 * res.std_error;
-  res.ci95_hi = alpha + res.t975 * res.std_error;
-  res.residual_rms = std::sqrt(rss / res.n_residuals);
+  // Ceres' (J^T J)^-1 is for unit residual variance: the caller scales it by s^2.
+  double covariance() {
+    ceres::Covariance::Options co;
+    co.algorithm_type = ceres::DENSE_SVD;
+    ceres::Covariance covariance(co);
+    double c_aa = 0;
+    if (!covariance.Compute(std::vector<const double*>{&alpha_}, &problem_) ||
+        !covariance.GetCovarianceBlock(&alpha_, &alpha_, &c_aa) || !(c_aa > 0) || !finite(c_aa))
+      throw NotIdentifiable("the covariance of alpha is rank-deficient");
+    return c_aa;
+  }
 
-  // 7. The residual table and caveats.
+  double alpha() const { return alpha_; }
+  int residuals() const { return int(residuals_.size()); }
+
+ private:
+  double cost(double a) {
+    alpha_ = a;
+    double c = 0;
+    problem_.Evaluate(ceres::Problem::EvaluateOptions(), &c, nullptr, nullptr, nullptr);
+    return c;
+  }
+
+  const CalibrationOptions& opt_;
+  std::vector<Residual> residuals_;
+  double alpha_ = 0.2;
+  ceres::Problem problem_;
+};
+
+// The residual table, and the caveats of a fit on its bound or without kappa.
+void describeFit(const std::vector<CalibrationPoint>& points, const Material& m, const Friction& f,
+                 const CalibrationOptions& opt, bool kappa_free, CalibrationResult& res) {
+  const double alpha = res.alpha;
   double smu = 0, ssc = 0;
   for (const auto& p : points) {
     PointFit pf;
     pf.model = reducedModelAt(m, f, p.pext, p.phi, p.depth, p.L, p.H, alpha);
-    if (fit_mu) pf.r_mu = effectiveWeight(p, true, opt) * (pf.model.mu_M - p.mu_M);
-    if (fit_sc) pf.r_sc = effectiveWeight(p, false, opt) * (pf.model.S_c - p.S_c);
+    if (opt.fit != FitQuantity::Sc) pf.r_mu = effectiveWeight(p, true, opt) * (pf.model.mu_M - p.mu_M);
+    if (opt.fit != FitQuantity::MuM) pf.r_sc = effectiveWeight(p, false, opt) * (pf.model.S_c - p.S_c);
     smu += std::pow(pf.model.mu_M - p.mu_M, 2);
     ssc += std::pow(pf.model.S_c - p.S_c, 2);
     res.fits.push_back(pf);
@@ -252,6 +265,31 @@ CalibrationResult calibrateAlpha(const std::vector<CalibrationPoint>& points, co
   if (kappa_free)
     res.notes.push_back("every point has kappa = 0 (phi = 0 or d = 0): alpha is fixed only through "
                         "the product alpha v_c H in S_c*, not through the kappa scaling");
+}
+
+}  // namespace
+
+CalibrationResult calibrateAlpha(const std::vector<CalibrationPoint>& points, const Material& m,
+                                 const Friction& f, const CalibrationOptions& opt) {
+  const bool kappa_free = checkInputs(points, m, f, opt);
+  AlphaProblem problem(points, m, f, opt);
+  const ceres::Solver::Summary summary = problem.solve();
+  CalibrationResult res;
+  res.alpha = problem.alpha();
+  res.iterations = int(summary.iterations.size());
+  res.n_points = int(points.size());
+  res.n_residuals = problem.residuals();
+  res.dof = res.n_residuals - 1;
+  const double rss = problem.checkIdentifiable(points, m, f);
+  // Standard error: s^2 = 2 cost / (n - 1) (= RSS / (n - 1) without a robust loss).
+  const double c_aa = problem.covariance();
+  res.s2 = 2.0 * summary.final_cost / res.dof;
+  res.std_error = std::sqrt(res.s2 * c_aa);
+  res.t975 = studentTQuantile(0.975, res.dof);
+  res.ci95_lo = res.alpha - res.t975 * res.std_error;
+  res.ci95_hi = res.alpha + res.t975 * res.std_error;
+  res.residual_rms = std::sqrt(rss / res.n_residuals);
+  describeFit(points, m, f, opt, kappa_free, res);
   return res;
 }
 

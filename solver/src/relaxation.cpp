@@ -81,7 +81,8 @@ std::vector<char> fixedDofs(const BlockModel& block, const std::vector<ContactSt
   const auto& mask = block.constraintMask();
   std::vector<char> fixed(mask.size());
   for (std::size_t d = 0; d < mask.size(); ++d)
-    fixed[d] = mask[d] == DofConstraint::Symmetry || (mask[d] == DofConstraint::Plate && opt.plate == RelaxedPlate::Held);
+    fixed[d] = mask[d] == DofConstraint::Symmetry ||
+               (mask[d] == DofConstraint::Plate && opt.plate == RelaxedPlate::Held);
   if (opt.friction == RelaxedFriction::None) pinRigidModes(block, opt, fixed);
   const auto& nodes = block.contact().nodes;
   for (std::size_t i = 0; i < nodes.size(); ++i) {
@@ -91,157 +92,204 @@ std::vector<char> fixedDofs(const BlockModel& block, const std::vector<ContactSt
   }
   return fixed;
 }
-}  // namespace
 
-RelaxationResult relax(const BlockModel& block, const RelaxationOptions& opt) {
-  const fem::SparseMatrix K = block.bulk().stiffness();
-  const int ndof = block.numDofs();
-  const auto& contact = block.contact();
-  const int nc = static_cast<int>(contact.nodes.size());
-  // At rest a node carries up to the law's static limit (mu_S for the paper's law).
-  const FrictionLaw& law = block.law();
-  const double mu_rest = opt.friction == RelaxedFriction::None
-                             ? 0.0
-                             : law.staticLimit(law.nodeState(law.initialStates(1), 0));
-  const auto& mask = block.constraintMask();
-  const Eigen::VectorXd& fp = block.pressureForce();
+// The relaxation over one stiffness: the Uzawa iteration finds the contact sets,
+// the polish solves the equilibrium with those sets exactly.
+class Relaxation {
+ public:
+  Relaxation(const BlockModel& block, const RelaxationOptions& opt)
+      : block_(block), opt_(opt), K_(block.bulk().stiffness()), fp_(block.pressureForce()),
+        nodes_(block.contact().nodes), nc_(static_cast<int>(nodes_.size())) {
+    // At rest a node carries up to the law's static limit (mu_S for the paper's law).
+    const FrictionLaw& law = block.law();
+    if (opt.friction != RelaxedFriction::None)
+      mu_rest_ = law.staticLimit(law.nodeState(law.initialStates(1), 0));
+    // Tangential penalty of the augmented Lagrangian, scaled to the stiffness.
+    for (int n : nodes_) kt_ += K_.coeff(3 * n, 3 * n) + K_.coeff(3 * n + 1, 3 * n + 1);
+    kt_ *= opt.penalty / (2.0 * nc_);
+  }
 
-  RelaxationResult r;
-  r.state.assign(nc, ContactState::Stuck);
-  r.f_z = Eigen::VectorXd::Zero(nc);
-  r.f_t = Eigen::MatrixX2d::Zero(nc, 2);  // lambda: tangential substrate force
-  r.u = Eigen::VectorXd::Zero(ndof);
-  std::vector<char> open(nc, 0);
+  RelaxationResult run() {
+    RelaxationResult r;
+    r.state.assign(nc_, ContactState::Stuck);
+    r.f_z = Eigen::VectorXd::Zero(nc_);
+    r.f_t = Eigen::MatrixX2d::Zero(nc_, 2);  // lambda: tangential substrate force
+    r.u = Eigen::VectorXd::Zero(block_.numDofs());
+    uzawa(r);
+    polish(r);
+    if (!block_.contactOpens()) r.f_z = r.f_z.cwiseMax(0.0);
+    for (int i = 0; i < nc_; ++i) {
+      r.slipping += r.state[i] == ContactState::Slipping;
+      r.open += r.state[i] == ContactState::Open;
+    }
+    // F_T at U = 0: the y-force the plate exerts, K u - f_p on the plate's y dofs.
+    const Eigen::VectorXd Ku = K_ * r.u;
+    for (int n : block_.plateNodes()) r.plate_force += Ku[3 * n + 1] - fp_[3 * n + 1];
+    r.plate_force *= block_.reportFactor();
+    return r;
+  }
 
-  // Tangential penalty of the augmented Lagrangian, scaled to the stiffness.
-  double kt = 0;
-  for (int n : contact.nodes) kt += K.coeff(3 * n, 3 * n) + K.coeff(3 * n + 1, 3 * n + 1);
-  kt *= opt.penalty / (2.0 * nc);
-
+ private:
   // The normal force friction acts on: a bilateral contact holds a node in tension
   // down, and it carries no friction (unilateral: a closed node's f_z, as solved).
-  auto carried = [&](double fz) { return block.contactOpens() ? fz : std::max(fz, 0.0); };
-  std::vector<int> springs;  // the tangential contact dofs
-  for (int n : contact.nodes)
-    for (int k = 0; k < 2; ++k) springs.push_back(3 * n + k);
-  ConstrainedSolve solver;
-  bool refactor = true;
-  for (r.iterations = 1; r.iterations <= opt.max_iterations; ++r.iterations) {
-    if (refactor) {
-      std::vector<ContactState> state(nc);
-      for (int i = 0; i < nc; ++i) state[i] = open[i] ? ContactState::Open : ContactState::Slipping;
-      r.factorizations += solver.factorize(K, fixedDofs(block, state, false, opt), springs, kt);
-      refactor = false;
-    }
-    Eigen::VectorXd f = fp;
-    for (int i = 0; i < nc; ++i)
-      for (int k = 0; k < 2; ++k) f[3 * contact.nodes[i] + k] += r.f_t(i, k);
-    r.u = solver.solve(f);
+  double carried(double fz) const { return block_.contactOpens() ? fz : std::max(fz, 0.0); }
 
-    // Normal forces from equilibrium at the fixed z dofs; Uzawa update of lambda.
-    const Eigen::VectorXd Ku = K * r.u;
-    double fz_max = 0, change = 0, u_stick = 0;
+  void uzawa(RelaxationResult& r) {
+    std::vector<int> springs;  // the tangential contact dofs
+    for (int n : nodes_)
+      for (int k = 0; k < 2; ++k) springs.push_back(3 * n + k);
+    std::vector<char> open(nc_, 0);
+    bool refactor = true;
+    for (r.iterations = 1; r.iterations <= opt_.max_iterations; ++r.iterations) {
+      if (refactor) {
+        std::vector<ContactState> state(nc_);
+        for (int i = 0; i < nc_; ++i) state[i] = open[i] ? ContactState::Open : ContactState::Slipping;
+        r.factorizations += solver_.factorize(K_, fixedDofs(block_, state, false, opt_), springs, kt_);
+        refactor = false;
+      }
+      Eigen::VectorXd f = fp_;
+      for (int i = 0; i < nc_; ++i)
+        for (int k = 0; k < 2; ++k) f[3 * nodes_[i] + k] += r.f_t(i, k);
+      r.u = solver_.solve(f);
+      if (updateMultipliers(r, open)) {
+        refactor = true;
+        continue;
+      }
+      if (change_ <= opt_.tol * fz_max_ && u_stick_ <= opt_.tol * fz_max_) return;
+    }
+    throw std::runtime_error("relaxation: the friction forces did not settle in " +
+                             std::to_string(opt_.max_iterations) + " iterations");
+  }
+
+  // Normal forces from equilibrium at the fixed z dofs; Uzawa update of lambda.
+  // True where a node opened or closed (the solver's sets change).
+  bool updateMultipliers(RelaxationResult& r, std::vector<char>& open) {
+    const auto& mask = block_.constraintMask();
+    const Eigen::VectorXd Ku = K_ * r.u;
+    fz_max_ = change_ = u_stick_ = 0;
     bool opened = false;
-    for (int i = 0; i < nc; ++i) {
-      const int n = contact.nodes[i];
+    for (int i = 0; i < nc_; ++i) {
+      const int n = nodes_[i];
       if (open[i]) {
-        if (r.u[3 * n + 2] < 0) { open[i] = 0; opened = true; }
+        if (r.u[3 * n + 2] < 0) {
+          open[i] = 0;
+          opened = true;
+        }
         r.f_z[i] = 0;
         continue;
       }
-      const double fz = Ku[3 * n + 2] - fp[3 * n + 2];
-      if (fz < 0 && block.contactOpens()) {
+      const double fz = Ku[3 * n + 2] - fp_[3 * n + 2];
+      if (fz < 0 && block_.contactOpens()) {
         open[i] = 1;
         opened = true;
         r.f_t.row(i).setZero();
       }
       r.f_z[i] = std::max(fz, 0.0);
-      fz_max = std::max(fz_max, r.f_z[i]);
+      fz_max_ = std::max(fz_max_, r.f_z[i]);
       const Eigen::Vector2d ut(mask[3 * n] != DofConstraint::Free ? 0.0 : r.u[3 * n], r.u[3 * n + 1]);
-      Eigen::Vector2d lam = r.f_t.row(i).transpose() - kt * ut;
-      const double bound = mu_rest * r.f_z[i];
+      Eigen::Vector2d lam = r.f_t.row(i).transpose() - kt_ * ut;
+      const double bound = mu_rest_ * r.f_z[i];
       const bool slips = lam.norm() > bound;
-      if (slips) lam *= bound / lam.norm();
-      else u_stick = std::max(u_stick, kt * ut.norm());
-      change = std::max(change, (lam - r.f_t.row(i).transpose()).norm());
+      if (slips)
+        lam *= bound / lam.norm();
+      else
+        u_stick_ = std::max(u_stick_, kt_ * ut.norm());
+      change_ = std::max(change_, (lam - r.f_t.row(i).transpose()).norm());
       r.f_t.row(i) = lam.transpose();
       r.state[i] = open[i] ? ContactState::Open : (slips ? ContactState::Slipping : ContactState::Stuck);
     }
-    if (opened) { refactor = true; continue; }
-    if (change <= opt.tol * fz_max && u_stick <= opt.tol * fz_max) break;
+    return opened;
   }
-  if (r.iterations > opt.max_iterations)
-    throw std::runtime_error("relaxation: the friction forces did not settle in " +
-                             std::to_string(opt.max_iterations) + " iterations");
 
-  // Polish: the penalty springs also pull on slipping nodes (by k_t u_t), so the
-  // Uzawa state is not an exact equilibrium there. Re-solve with the sets it found,
+  // The penalty springs also pull on slipping nodes (by k_t u_t), so the Uzawa
+  // state is not an exact equilibrium there. Re-solve with the sets it found,
   // exactly: stuck nodes fixed in x, y; slipping nodes loaded by mu_S f_z along
   // their friction direction (f_z recomputed until it settles). Where that moves a
   // stuck node past mu_S, or a slipping node against its friction, flip it and
   // solve again: from the Uzawa sets this active-set loop needs a few rounds.
-  Eigen::MatrixX2d dir = Eigen::MatrixX2d::Zero(nc, 2);
-  for (int i = 0; i < nc; ++i)
-    if (r.state[i] == ContactState::Slipping && r.f_t.row(i).norm() > 0)  // (none without friction)
-      dir.row(i) = r.f_t.row(i) / r.f_t.row(i).norm();
-  for (int round = 0;; ++round) {
-    r.factorizations += solver.factorize(K, fixedDofs(block, r.state, true, opt), {}, 0.0);
+  void polish(RelaxationResult& r) {
+    Eigen::MatrixX2d dir = Eigen::MatrixX2d::Zero(nc_, 2);
+    for (int i = 0; i < nc_; ++i)
+      if (r.state[i] == ContactState::Slipping && r.f_t.row(i).norm() > 0)  // (none without friction)
+        dir.row(i) = r.f_t.row(i) / r.f_t.row(i).norm();
+    for (int round = 0;; ++round) {
+      r.factorizations += solver_.factorize(K_, fixedDofs(block_, r.state, true, opt_), {}, 0.0);
+      settleNormalForces(r, dir);
+      const int flips = flipStates(r, dir);
+      if (flips == 0) return;
+      if (round == 50) {
+        // The sets cycle (seen at nu = 0.49: a few edge nodes flip back and forth).
+        // The last solve is an equilibrium with these sets; the push corrects the
+        // few nodes on the wrong side of mu_S within its first steps.
+        r.unsettled = flips;
+        return;
+      }
+    }
+  }
+
+  // With the sets fixed: the slipping nodes' friction follows f_z, so solve until
+  // f_z settles; the stuck nodes' f_t are their reactions.
+  void settleNormalForces(RelaxationResult& r, const Eigen::MatrixX2d& dir) {
+    const auto& mask = block_.constraintMask();
     for (int pass = 0; pass < 50; ++pass) {
-      Eigen::VectorXd f = fp;
-      for (int i = 0; i < nc; ++i)
+      Eigen::VectorXd f = fp_;
+      for (int i = 0; i < nc_; ++i)
         if (r.state[i] == ContactState::Slipping)
-          for (int k = 0; k < 2; ++k) f[3 * contact.nodes[i] + k] += mu_rest * carried(r.f_z[i]) * dir(i, k);
-      r.u = solver.solve(f);
-      const Eigen::VectorXd Ku = K * r.u;
+          for (int k = 0; k < 2; ++k) f[3 * nodes_[i] + k] += mu_rest_ * carried(r.f_z[i]) * dir(i, k);
+      r.u = solver_.solve(f);
+      const Eigen::VectorXd Ku = K_ * r.u;
       double change = 0, fz_max = 0;
-      for (int i = 0; i < nc; ++i) {
-        const int n = contact.nodes[i];
+      for (int i = 0; i < nc_; ++i) {
+        const int n = nodes_[i];
         if (r.state[i] == ContactState::Open) continue;
-        const double fz = Ku[3 * n + 2] - fp[3 * n + 2];
+        const double fz = Ku[3 * n + 2] - fp_[3 * n + 2];
         change = std::max(change, std::abs(fz - r.f_z[i]));
         fz_max = std::max(fz_max, fz);
         r.f_z[i] = fz;
         // (on the symmetry face the x reaction is the mirror half's, not friction)
         for (int k = 0; k < 2; ++k)
-          r.f_t(i, k) = mask[3 * n + k] == DofConstraint::Free ? Ku[3 * n + k] - fp[3 * n + k] : 0.0;
+          r.f_t(i, k) = mask[3 * n + k] == DofConstraint::Free ? Ku[3 * n + k] - fp_[3 * n + k] : 0.0;
       }
-      if (change <= opt.tol * fz_max) break;
+      if (change <= opt_.tol * fz_max) return;
     }
+  }
+
+  // A stuck node past mu_S slips along its force; a slipping node that moved
+  // along its friction force sticks. Returns how many flipped.
+  int flipStates(RelaxationResult& r, Eigen::MatrixX2d& dir) const {
     int flips = 0;
-    for (int i = 0; i < nc; ++i) {
-      const int n = contact.nodes[i];
+    for (int i = 0; i < nc_; ++i) {
+      const int n = nodes_[i];
       const Eigen::Vector2d ft = r.f_t.row(i).transpose();
-      if (r.state[i] == ContactState::Stuck && ft.norm() > mu_rest * carried(r.f_z[i]) * (1 + 1e-12)) {
+      if (r.state[i] == ContactState::Stuck && ft.norm() > mu_rest_ * carried(r.f_z[i]) * (1 + 1e-12)) {
         r.state[i] = ContactState::Slipping;
         dir.row(i) = (ft / ft.norm()).transpose();
         ++flips;
       } else if (r.state[i] == ContactState::Slipping) {
         const Eigen::Vector2d ut(r.u[3 * n], r.u[3 * n + 1]);
-        if (ut.dot(dir.row(i).transpose()) > 0) {  // moved along its friction force
+        if (ut.dot(dir.row(i).transpose()) > 0) {
           r.state[i] = ContactState::Stuck;
           ++flips;
         }
       }
     }
-    if (flips == 0) break;
-    if (round == 50) {
-      // The sets cycle (seen at nu = 0.49: a few edge nodes flip back and forth).
-      // The last solve is an equilibrium with these sets; the push corrects the
-      // few nodes on the wrong side of mu_S within its first steps.
-      r.unsettled = flips;
-      break;
-    }
+    return flips;
   }
-  if (!block.contactOpens()) r.f_z = r.f_z.cwiseMax(0.0);
-  for (int i = 0; i < nc; ++i) {
-    r.slipping += r.state[i] == ContactState::Slipping;
-    r.open += r.state[i] == ContactState::Open;
-  }
-  // F_T at U = 0: the y-force the plate exerts, K u - f_p on the plate's y dofs.
-  const Eigen::VectorXd Ku = K * r.u;
-  for (int n : block.plateNodes()) r.plate_force += Ku[3 * n + 1] - fp[3 * n + 1];
-  r.plate_force *= block.reportFactor();
-  return r;
+
+  const BlockModel& block_;
+  const RelaxationOptions& opt_;
+  const fem::SparseMatrix K_;
+  const Eigen::VectorXd& fp_;
+  const std::vector<int>& nodes_;  // the contact nodes
+  const int nc_;
+  double mu_rest_ = 0, kt_ = 0;
+  ConstrainedSolve solver_;
+  double fz_max_ = 0, change_ = 0, u_stick_ = 0;  // of the last Uzawa update
+};
+}  // namespace
+
+RelaxationResult relax(const BlockModel& block, const RelaxationOptions& opt) {
+  return Relaxation(block, opt).run();
 }
 
 }  // namespace groove
