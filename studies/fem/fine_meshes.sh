@@ -12,10 +12,11 @@
 #   threads z-graded H/THREADS_N (default 32), hodlr, the first THREADS_STEPS (1,000)
 #           steps on 1 and on 2 threads, one after the other (nothing beside them),
 #           and whether their traces agree to the bit
-#   growth  z-graded H/N for N in GROWTH_LEVELS (default "12 16 24 32"), hodlr, one
-#           thread, the first GROWTH_STEPS (1,000) steps, one after the other: the cost
-#           per step against the face size, with fitted exponents (H/32 at 1 thread is
-#           the threads part's run: the same command)
+#   growth  z-graded H/N for N in GROWTH_LEVELS (default "12 16 24 32"), hodlr,
+#           GROWTH_THREADS (default 1) threads, the first GROWTH_STEPS (1,000) steps, one
+#           after the other: the cost per step against the face size, with fitted
+#           exponents (H/32 is the threads part's run on as many threads: the same
+#           command; H/48 gets the h48 part's 20,000 MB)
 # The runs whose cache is cut to fit (h32, h48, threads) reach rungs from their
 # neighbours with --reach-budget REACH_BUDGET (default 720: docs/performance.md, "The
 # reach budget").
@@ -91,14 +92,18 @@ print("traces on 1 and 2 threads: " + ("the same to the bit" if same else "DIFFE
 PY
       cat "$OUT/threads_h${n}_digits.txt" ;;
     growth)
-      steps="${GROWTH_STEPS:-1000}"
+      steps="${GROWTH_STEPS:-1000}" t="${GROWTH_THREADS:-1}"
       for n in ${GROWTH_LEVELS:-12 16 24 32}; do
-        if [ "$n" = "${THREADS_N:-32}" ] && [ "$steps" = "${THREADS_STEPS:-1000}" ] && [ -s "$OUT/threads_h${n}_t1.json" ]; then
-          cp "$OUT/threads_h${n}_t1.json" "$OUT/growth_h$n.json"
+        name="growth_h$n"
+        [ "$t" = 1 ] || name="growth_h${n}_t$t"
+        if [ "$n" = "${THREADS_N:-32}" ] && [ "$steps" = "${THREADS_STEPS:-1000}" ] && [ -s "$OUT/threads_h${n}_t$t.json" ]; then
+          cp "$OUT/threads_h${n}_t$t.json" "$OUT/$name.json"
           continue
         fi
-        run "growth_h$n" 1 "${MESH[@]}" --dx "$(dx "$n")" --max-steps "$steps" --memory-limit 12000 \
-          --face-solver hodlr --threads 1
+        limit=12000
+        [ "$n" -le 32 ] || limit=20000  # H/48: the memory of the h48 part
+        run "$name" "$t" "${MESH[@]}" --dx "$(dx "$n")" --max-steps "$steps" --memory-limit $limit \
+          --face-solver hodlr --threads "$t" "${REACH[@]}"
       done ;;
     *) echo "fine_meshes: unknown part '$part' (plans reach h24 h32 h48 threads growth)" >&2; exit 2 ;;
   esac

@@ -67,10 +67,13 @@ def fit(xs, ys):
     return sum((a - mx) * (b - my) for a, b in zip(lx, ly)) / sum((a - mx) ** 2 for a in lx)
 
 
-def growth(out):
+def growth(out, threads):
     rows = []
     for f in glob.glob(os.path.join(out, "growth_h*.json")):
-        div = int(re.match(r"growth_h(\d+)\.json", os.path.basename(f)).group(1))
+        div, t = re.match(r"growth_h(\d+)(?:_t(\d+))?\.json", os.path.basename(f)).groups()
+        if int(t or 1) != threads:
+            continue
+        div = int(div)
         j = json.load(open(f))
         i, s = j["implicit"], j["implicit"]["seconds"]
         steps = i["accepted"]
@@ -91,7 +94,9 @@ def growth(out):
 
 def main():
     out = sys.argv[1]
-    for title, table in (("Memory plans", plans(out)), ("Runs", runs(out)), ("Growth", growth(out))):
+    tables = [("Memory plans", plans(out)), ("Runs", runs(out)), ("Growth, one thread", growth(out, 1)),
+              ("Growth, two threads", growth(out, 2))]
+    for title, table in tables:
         if table:
             print("### %s\n\n%s\n" % (title, table))
 
