@@ -108,8 +108,11 @@ CompressedSchur::CompressedSchur(const Eigen::MatrixXd& S, const FaceDofs& dofs,
   }
 }
 
-// A cluster's product: its children's, side by side where the cluster is large (the
-// cut is by size, never by the thread count), then its coupling of the two.
+// A cluster's product: each child's, then the coupling's rows of that child (U V^T
+// x_b into y_a, V U^T x_a into y_b): the two halves write apart, so they run side by
+// side whole where the cluster is large (the cut is by size, never by the thread
+// count), the coupling of the largest clusters included, and each y entry takes its
+// terms in the same order either way.
 void CompressedSchur::applyIn(int c, const Eigen::VectorXd& xp, Eigen::VectorXd& yp) const {
   const int f = first_[c], m = last_[c] - f;
   if (tree_.isLeaf(c)) {
@@ -118,19 +121,24 @@ void CompressedSchur::applyIn(int c, const Eigen::VectorXd& xp, Eigen::VectorXd&
   }
   const auto& cl = tree_.clusters()[c];
   const int a = cl.child[0], b = cl.child[1], r = int(U_[c].cols());
-  if (m >= kSideBySide)
-    sideBySide([&] { applyIn(a, xp, yp); }, [&] { applyIn(b, xp, yp); });
-  else {
-    applyIn(a, xp, yp);
-    applyIn(b, xp, yp);
-  }
-  if (r == 0) return;
   const int fa = first_[a], ma = last_[a] - fa, fb = first_[b], mb = last_[b] - fb;
-  Eigen::VectorXd t(r);
-  gemm(true, false, 1.0, V_[c], xp.segment(fb, mb), 0.0, t);
-  gemm(false, false, 1.0, U_[c], t, 1.0, yp.segment(fa, ma));
-  gemm(true, false, 1.0, U_[c], xp.segment(fa, ma), 0.0, t);
-  gemm(false, false, 1.0, V_[c], t, 1.0, yp.segment(fb, mb));
+  // child's product, then y_s += W Z^T x_o over the other half o and this half s
+  auto half = [&](int child, const Eigen::MatrixXd& W, const Eigen::MatrixXd& Z, int fo, int mo, int fs,
+                  int ms) {
+    applyIn(child, xp, yp);
+    if (r == 0) return;
+    Eigen::VectorXd t(r);
+    gemm(true, false, 1.0, Z, xp.segment(fo, mo), 0.0, t);
+    gemm(false, false, 1.0, W, t, 1.0, yp.segment(fs, ms));
+  };
+  auto upper = [&] { half(a, U_[c], V_[c], fb, mb, fa, ma); };
+  auto lower = [&] { half(b, V_[c], U_[c], fa, ma, fb, mb); };
+  if (m >= kSideBySide) {
+    sideBySide(upper, lower);
+  } else {
+    upper();
+    lower();
+  }
 }
 
 void CompressedSchur::apply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {

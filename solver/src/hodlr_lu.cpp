@@ -117,21 +117,30 @@ void HodlrLU::solveIn(int c, Eigen::Ref<Eigen::MatrixXf> B) const {
   const auto& cl = tree_->clusters()[c];
   const int m0 = nodes_[cl.child[0]].end - nodes_[cl.child[0]].begin;
   const int m1 = int(B.rows()) - m0, r = int(n.P.cols());
-  // The two halves are independent: side by side where large (cut by size, so the
-  // same digits on any thread count).
-  if (B.rows() >= kSideBySide)
-    sideBySide([&] { solveIn(cl.child[0], B.topRows(m0)); }, [&] { solveIn(cl.child[1], B.bottomRows(m1)); });
-  else {
-    solveIn(cl.child[0], B.topRows(m0));
-    solveIn(cl.child[1], B.bottomRows(m1));
-  }
-  if (r == 0) return;
+  // The two halves are independent, each with the capacitance rows it feeds and then
+  // with its correction: side by side where large (cut by size, so the same digits on
+  // any thread count), the couplings of the largest clusters included.
   Eigen::MatrixXf t(2 * r, B.cols());
-  gemm(true, false, 1.0f, n.Q, B.bottomRows(m1), 0.0f, t.topRows(r));
-  gemm(true, false, 1.0f, n.Y, B.topRows(m0), 0.0f, t.bottomRows(r));
+  auto both = [&](auto&& top, auto&& bottom) {
+    if (B.rows() >= kSideBySide) {
+      sideBySide(top, bottom);
+    } else {
+      top();
+      bottom();
+    }
+  };
+  both([&] {
+         solveIn(cl.child[0], B.topRows(m0));
+         if (r > 0) gemm(true, false, 1.0f, n.Y, B.topRows(m0), 0.0f, t.bottomRows(r));
+       },
+       [&] {
+         solveIn(cl.child[1], B.bottomRows(m1));
+         if (r > 0) gemm(true, false, 1.0f, n.Q, B.bottomRows(m1), 0.0f, t.topRows(r));
+       });
+  if (r == 0) return;
   n.K.solveInPlace(t);
-  gemm(false, false, -1.0f, n.Z0, t.topRows(r), 1.0f, B.topRows(m0));
-  gemm(false, false, -1.0f, n.Z1, t.bottomRows(r), 1.0f, B.bottomRows(m1));
+  both([&] { gemm(false, false, -1.0f, n.Z0, t.topRows(r), 1.0f, B.topRows(m0)); },
+       [&] { gemm(false, false, -1.0f, n.Z1, t.bottomRows(r), 1.0f, B.bottomRows(m1)); });
 }
 
 Eigen::VectorXd HodlrLU::solve(const Eigen::VectorXd& r) const {
