@@ -4,7 +4,8 @@
 // a friction linearization with half the nodes sticking. Per method: making the
 // face system (hodlr: the compression), a refresh (linearize), a solve, a product
 // S x, and the bytes held; hodlr also its largest rank and the relative difference
-// of its solve from the dense one (whose LU is in float). Medians of 3, seconds.
+// of its solve from the dense one (whose LU is in float). Seconds, medians of 3 (of
+// 31 for the solve and the product, which take milliseconds).
 //   ./build/bench/face_method_benchmark [--tol RTOL] [H/dx ...]
 #include <cstdio>
 #include <cstring>
@@ -29,7 +30,7 @@ int main(int argc, char** argv) {
     argc -= 2;
   }
   const std::vector<int> divs = divisions(argc, argv, {12, 16, 24});
-  std::printf("z-graded flat block, half model, rtol %.0e; seconds (median of 3), MiB\n", rtol);
+  std::printf("z-graded flat block, half model, rtol %.0e; seconds (median of 3; solve, product of 31), MiB\n", rtol);
   std::printf("%5s %6s | %-40s | %-52s | %9s\n", "H/dx", "n_x", "dense: make  refresh    solve  product   MiB",
               "hodlr: make  refresh    solve  product   MiB  rank", "rel.diff");
   for (int div : divs) {
@@ -68,12 +69,12 @@ int main(int argc, char** argv) {
         sys->setContact(dofs);
       });
       row.refresh = seconds([&] { sys->linearize(dofs, lin, d); });
-      row.solve = seconds([&] { row.x = sys->solve(r); });
+      row.solve = seconds([&] { row.x = sys->solve(r); }, 31);
       Eigen::VectorXd Sx, x = r;
       row.product = seconds([&] {
         x[0] += 1e-3;  // a new x each time (hodlr keeps the last product)
         sys->applyS(x, Sx);
-      });
+      }, 31);
       row.mib = sys->bytes() / (1 << 20);
       row.model = sys->refreshCost(nx);
       return row;
