@@ -133,12 +133,7 @@ void CompressedSchur::applyIn(int c, const Eigen::VectorXd& xp, Eigen::VectorXd&
   };
   auto upper = [&] { half(a, U_[c], V_[c], fb, mb, fa, ma); };
   auto lower = [&] { half(b, V_[c], U_[c], fa, ma, fb, mb); };
-  if (m >= kSideBySide) {
-    sideBySide(upper, lower);
-  } else {
-    upper();
-    lower();
-  }
+  sideBySideIf(m >= kSideBySide, upper, lower);
 }
 
 void CompressedSchur::apply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {

@@ -108,6 +108,18 @@ void sideBySide(A&& a, B&& b) {
   }
 }
 
+// sideBySide where the work is large enough to pay a thread's wake-up, else a() then
+// b() on this thread (the same order as sideBySide on one thread: the same digits).
+template <class A, class B>
+void sideBySideIf(bool large, A&& a, B&& b) {
+  if (large) {
+    sideBySide(a, b);
+  } else {
+    a();
+    b();
+  }
+}
+
 // LU with partial pivoting in single precision (sgetrf / sgetrs), for the face
 // Newton's chord iteration: the LU only maps residuals to corrections, the residual
 // is evaluated in double, so the iterates converge to the same tolerance; a float

@@ -121,26 +121,22 @@ void HodlrLU::solveIn(int c, Eigen::Ref<Eigen::MatrixXf> B) const {
   // with its correction: side by side where large (cut by size, so the same digits on
   // any thread count), the couplings of the largest clusters included.
   Eigen::MatrixXf t(2 * r, B.cols());
-  auto both = [&](auto&& top, auto&& bottom) {
-    if (B.rows() >= kSideBySide) {
-      sideBySide(top, bottom);
-    } else {
-      top();
-      bottom();
-    }
-  };
-  both([&] {
-         solveIn(cl.child[0], B.topRows(m0));
-         if (r > 0) gemm(true, false, 1.0f, n.Y, B.topRows(m0), 0.0f, t.bottomRows(r));
-       },
-       [&] {
-         solveIn(cl.child[1], B.bottomRows(m1));
-         if (r > 0) gemm(true, false, 1.0f, n.Q, B.bottomRows(m1), 0.0f, t.topRows(r));
-       });
+  const bool large = B.rows() >= kSideBySide;
+  sideBySideIf(
+      large,
+      [&] {
+        solveIn(cl.child[0], B.topRows(m0));
+        if (r > 0) gemm(true, false, 1.0f, n.Y, B.topRows(m0), 0.0f, t.bottomRows(r));
+      },
+      [&] {
+        solveIn(cl.child[1], B.bottomRows(m1));
+        if (r > 0) gemm(true, false, 1.0f, n.Q, B.bottomRows(m1), 0.0f, t.topRows(r));
+      });
   if (r == 0) return;
   n.K.solveInPlace(t);
-  both([&] { gemm(false, false, -1.0f, n.Z0, t.topRows(r), 1.0f, B.topRows(m0)); },
-       [&] { gemm(false, false, -1.0f, n.Z1, t.bottomRows(r), 1.0f, B.bottomRows(m1)); });
+  sideBySideIf(
+      large, [&] { gemm(false, false, -1.0f, n.Z0, t.topRows(r), 1.0f, B.topRows(m0)); },
+      [&] { gemm(false, false, -1.0f, n.Z1, t.bottomRows(r), 1.0f, B.bottomRows(m1)); });
 }
 
 Eigen::VectorXd HodlrLU::solve(const Eigen::VectorXd& r) const {
