@@ -3,6 +3,7 @@
 // boundaries drop in every run (simulation.hpp), so a resumed run is exact.
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "groove/core/state_archive.hpp"
 #include "groove/solver/implicit_integrator.hpp"
@@ -10,6 +11,20 @@
 #include "factor_cache.hpp"
 
 namespace groove {
+namespace {
+
+// The wall seconds by phase go with the counts, so that a resumed run reports the whole
+// run's (checkpoints written before they were kept have none: the resumed part only).
+std::vector<double> secondsOf(const ImplicitStats& s) {
+  return {s.t_factor, s.t_factor_wait, s.t_lu, s.t_newton, s.t_solve, s.t_step};
+}
+
+void restoreSeconds(ImplicitStats& s, const std::vector<double>& v) {
+  if (v.size() != 6) throw std::runtime_error("checkpoint: implicit.stats.seconds has another layout");
+  s.t_factor = v[0], s.t_factor_wait = v[1], s.t_lu = v[2], s.t_newton = v[3], s.t_solve = v[4], s.t_step = v[5];
+}
+
+}  // namespace
 
 void ImplicitIntegrator::save(StateArchive& ar) const {
   if (cache_->aheadRung() != detail::FactorAhead::kNone)
@@ -50,6 +65,7 @@ void ImplicitIntegrator::save(StateArchive& ar) const {
   ar.put("implicit.stats.reach_iterations", (long long)stats_.reach_iterations);
   ar.put("implicit.stats.reach_fallbacks", (long long)stats_.reach_fallbacks);
   ar.put("implicit.stats.factorizations_ahead", (long long)stats_.factorizations_ahead);
+  ar.put("implicit.stats.seconds", secondsOf(stats_));
   std::vector<double> reached, spent;  // the reach budgets spent, so that it decides as before
   for (const auto& [k, n] : reach_spent_)
     if (n > 0) {
@@ -115,6 +131,7 @@ void ImplicitIntegrator::load(const StateArchive& ar) {
     const auto& spent = ar.array("implicit.reach.spent");
     for (std::size_t i = 0; i < reached.size() && i < spent.size(); ++i) reach_spent_[int(reached[i])] = long(spent[i]);
   }
+  if (ar.has("implicit.stats.seconds")) restoreSeconds(stats_, ar.array("implicit.stats.seconds"));
   dofs_->classify(gap_);
   cache_->clear();
   const auto& rungs = ar.array("implicit.cache.rungs");

@@ -21,7 +21,9 @@
 # neighbours with --reach-budget REACH_BUDGET (default 720: docs/performance.md, "The
 # reach budget").
 # Every run checkpoints; the script started again skips finished runs and resumes the
-# others from their checkpoints. Writes OUT/*.json (and the run files in OUT/runs/,
+# others from their checkpoints. A run stopped (SIGSTOP) for other work lists its pauses
+# in OUT/pauses_NAME.txt, one a line, "label start end seconds s" (epoch seconds): the
+# tables take them off its wall. Writes OUT/*.json (and the run files in OUT/runs/,
 # which the measured record leaves out) and OUT/summary.md.
 #   studies/fem/fine_meshes.sh [OUT]     (default studies/fem/measured/fine-meshes-VERSION)
 set -euo pipefail

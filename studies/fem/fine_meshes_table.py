@@ -33,7 +33,7 @@ def plans(out):
 
 def runs(out):
     lines = ["| run | threads | cache | steps | bulk slips, peaks | factorizations (s) | reached stages "
-             "(passes) | face Newton s | solves s | wall s | peak MB (plan) |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "(passes) | face Newton s | solves s | wall s (less pauses) | peak MB (plan) |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     any_run = False
     for f in sorted(glob.glob(os.path.join(out, "*.json"))):
         try:
@@ -43,13 +43,15 @@ def runs(out):
         if "implicit" not in j:
             continue
         any_run = True
-        i, mem = j["implicit"], j["memory"]
+        i, mem, name = j["implicit"], j["memory"], os.path.basename(f)[:-5]
+        stop = paused(out, name)
+        sec = (lambda k: "%.0f" % i["seconds"][k]) if covers(j, stop) else (lambda k: "-")
         peaks = ", ".join("%.4f" % e["mu_peak"] for e in j.get("events", []))
-        lines.append("| %s (%s) | %s | %s | %s | %d: %s | %d (%.0f) | %d (%d) | %.0f | %.0f | %.0f | %.0f (%.0f) |" % (
-            os.path.basename(f)[:-5], i["face_solver"], j["threads"]["openmp"], mem["cache"], j["steps"],
-            len(j.get("events", [])), peaks or "-", i["factorizations"], i["seconds"]["factor"],
-            i.get("reached_stages", 0), i.get("reach_iterations", 0), i["seconds"]["newton"], i["seconds"]["solve"], j["wall_s"],
-            mem["peak_rss_mb"], mem["estimate_mb"]))
+        lines.append("| %s (%s) | %s | %s | %s | %d: %s | %d (%s) | %d (%d) | %s | %s | %.0f | %.0f (%.0f) |" % (
+            name, i["face_solver"], j["threads"]["openmp"], mem["cache"], j["steps"],
+            len(j.get("events", [])), peaks or "-", i["factorizations"], sec("factor"),
+            i.get("reached_stages", 0), i.get("reach_iterations", 0), sec("newton"), sec("solve"),
+            j["wall_s"] - stop, mem["peak_rss_mb"], mem["estimate_mb"]))
     return "\n".join(lines) if any_run else ""
 
 
@@ -67,6 +69,22 @@ def fit(xs, ys):
     return sum((a - mx) * (b - my) for a, b in zip(lx, ly)) / sum((a - mx) ** 2 for a in lx)
 
 
+def paused(out, name):
+    """Seconds a run spent stopped (SIGSTOP) for other work: pauses_NAME.txt in OUT, one
+    line a pause, "label start end seconds s" (epoch seconds)."""
+    f = os.path.join(out, "pauses_%s.txt" % name)
+    if not os.path.exists(f):
+        return 0.0
+    return sum(float(line.split()[3]) for line in open(f) if line.strip())
+
+
+def covers(j, stop):
+    """Whether the seconds by phase cover the whole run: those of a run resumed from a
+    checkpoint that did not carry them cover the resumed part only (the wall is the whole
+    run's), and their columns stay empty."""
+    return j["implicit"]["seconds"]["step"] - stop >= 0.9 * (j["wall_s"] - stop)
+
+
 def growth(out, threads):
     rows = []
     for f in glob.glob(os.path.join(out, "growth_h*.json")):
@@ -77,18 +95,29 @@ def growth(out, threads):
         j = json.load(open(f))
         i, s = j["implicit"], j["implicit"]["seconds"]
         steps = i["accepted"]
-        rows.append((face_unknowns(div), div, steps, j["wall_s"] / steps, i["factorizations"],
-                     s["factor"] / max(i["factorizations"], 1), (s["step"] - s["factor"]) / steps, j["wall_s"]))
+        # a pause leaves the wall and the step time; which part of a step it fell in is not
+        # known, so s / factorization is an upper bound and the part besides a lower one
+        stop = paused(out, os.path.basename(f)[:-5])
+        wall = j["wall_s"] - stop
+        per_factor = besides = None
+        if covers(j, stop):
+            per_factor = s["factor"] / max(i["factorizations"], 1)
+            besides = (s["step"] - stop - s["factor"]) / steps
+        rows.append((face_unknowns(div), div, steps, wall / steps, i["factorizations"], per_factor, besides, wall))
     if len(rows) < 2:
         return ""
     rows.sort()
     lines = ["| mesh | face unknowns n_t | steps | factorizations | wall s / step | s / factorization | "
              "s / step besides factorizations | wall s |", "|---|---|---|---|---|---|---|---|"]
+    cell = lambda x, form: "-" if x is None else form % x
     for r in rows:
-        lines.append("| `H/%d` | %d | %d | %d | %.3f | %.2f | %.4f | %.0f |" % (r[1], r[0], r[2], r[4], r[3], r[5], r[6], r[7]))
-    n = [r[0] for r in rows]
-    lines.append("| fitted exponent of n_t | | | | %.2f | %.2f | %.2f | |" % (
-        fit(n, [r[3] for r in rows]), fit(n, [r[5] for r in rows]), fit(n, [r[6] for r in rows])))
+        lines.append("| `H/%d` | %d | %d | %d | %.3f | %s | %s | %.0f |" % (
+            r[1], r[0], r[2], r[4], r[3], cell(r[5], "%.2f"), cell(r[6], "%.4f"), r[7]))
+
+    def exponent(col):
+        pts = [(r[0], r[col]) for r in rows if r[col] is not None]
+        return "%.2f" % fit(*zip(*pts)) if len(pts) >= 2 else "-"
+    lines.append("| fitted exponent of n_t | | | | %s | %s | %s | |" % (exponent(3), exponent(5), exponent(6)))
     return "\n".join(lines)
 
 

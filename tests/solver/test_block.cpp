@@ -8,6 +8,7 @@
 #include <omp.h>
 
 #include "groove/core/parameter.hpp"
+#include "groove/core/state_archive.hpp"
 #include "groove/geometry/generator.hpp"
 #include "groove/solver/explicit_integrator.hpp"
 #include "groove/solver/implicit_integrator.hpp"
@@ -270,6 +271,29 @@ TEST(ImplicitIntegrator, TheMemoryPlanCutsTheCacheToFitAndRefusesBelowTwoFactori
     EXPECT_EQ(e.parameter(), "memory-limit");
     EXPECT_NE(std::string(e.what()).find("MB"), std::string::npos) << e.what();
   }
+}
+
+// A checkpoint carries the wall seconds by phase with the counts, so that a resumed
+// run reports the whole run's: the integrator that loads it starts from the saved
+// seconds (its factorizations of the cached rungs only add to t_factor).
+TEST(ImplicitIntegrator, ACheckpointCarriesTheSecondsByPhase) {
+  const CoarseCycle c;
+  ImplicitIntegrator ran(c.block, c.relaxed, ImplicitOptions{});
+  for (int i = 0; i < 100; ++i) ran.step();
+  ran.checkpointBoundary();
+  StateArchive a;
+  ran.save(a);
+  ImplicitIntegrator resumed(c.block, c.relaxed, ImplicitOptions{});
+  resumed.load(a);
+  const ImplicitStats &s = ran.stats(), &r = resumed.stats();
+  ASSERT_GT(s.t_step, 0);
+  EXPECT_EQ(r.t_step, s.t_step);
+  EXPECT_EQ(r.t_solve, s.t_solve);
+  EXPECT_EQ(r.t_newton, s.t_newton);
+  EXPECT_EQ(r.t_lu, s.t_lu);
+  EXPECT_EQ(r.t_factor_wait, s.t_factor_wait);
+  EXPECT_GE(r.t_factor, s.t_factor);
+  EXPECT_GE(r.factorizations, s.factorizations);
 }
 
 // The krylov face method (Newton steps by GMRES on the exact face Jacobian, the dense
